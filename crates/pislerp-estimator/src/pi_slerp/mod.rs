@@ -57,6 +57,8 @@
 
 mod adaptive_gain;
 mod air_motion;
+#[cfg(test)]
+mod fast_path_tests;
 mod hard_iron;
 mod mag_bias;
 mod mag_gate;
@@ -73,7 +75,7 @@ use crate::centripetal::corrected_acc;
 use crate::error::ConfigError;
 use crate::estimator::{AttitudeEstimator, Initialisation};
 use crate::init::{acc_ref_ned, initial_attitude, start};
-use crate::input::{Checked, check};
+use crate::input::{Checked, check, usable};
 use crate::length_limit::limit_length;
 use crate::sample::{Sample, Status};
 use crate::vector_attitude::{field_first, gravity_first_ned, level_correction_ned};
@@ -310,28 +312,35 @@ impl<R: Real> PiSlerp<R> {
     /// including this sample. A sample past its due time (its accelerometer unusable, so the
     /// correction is deferred) takes the renormalised full gyro step, the others the step without
     /// renormalisation ([`GyroStep::apply_between_corrections`]).
-    #[inline]
-    fn propagate_only(&mut self, checked: &Checked<R>, elapsed_s: R, overdue: bool) {
+    #[inline(always)]
+    fn propagate(
+        &mut self,
+        dt_s: R,
+        gyr_rad_s: R::Vec3,
+        acc_m_s2: Option<R::Vec3>,
+        elapsed_s: R,
+        overdue: bool,
+        mut status: Status,
+    ) {
         let k = &self.coefficients;
-        let omega = checked.gyr_rad_s + self.state.bias_correction_rad_s;
+        let omega = gyr_rad_s + self.state.bias_correction_rad_s;
         let q = self.state.attitude;
         self.state.attitude = if overdue {
-            self.params.gyro_step.apply(q, omega, checked.dt_s)
+            self.params.gyro_step.apply(q, omega, dt_s)
         } else {
-            self.params.gyro_step.apply_between_corrections(q, omega, checked.dt_s)
+            self.params.gyro_step.apply_between_corrections(q, omega, dt_s)
         };
         self.state.since_correction_s = elapsed_s;
-        if let Some(a) = checked.acc_m_s2 {
+        if let Some(a) = acc_m_s2 {
             self.state.acc_sum_m_s2 = self.state.acc_sum_m_s2 + a;
-            self.state.gyr_sum_rad_s = self.state.gyr_sum_rad_s + checked.gyr_rad_s;
+            self.state.gyr_sum_rad_s = self.state.gyr_sum_rad_s + gyr_rad_s;
             // (Saturating: a stream whose tiny intervals never add up to the interval must not
             // overflow; the mean is then of the last 2^32 - 1 readings' sums, still finite.)
             self.state.readings_since_correction = self.state.readings_since_correction.saturating_add(1);
         }
-        let mut status = checked.status;
         status.correction_skipped = true;
         if k.rest_on {
-            let still = self.state.still_since_correction && still(checked.gyr_rad_s, checked.acc_m_s2, k);
+            let still = self.state.still_since_correction && still(gyr_rad_s, acc_m_s2, k);
             self.state.still_since_correction = still;
             status.at_rest = still && self.state.rest_time_s >= k.rest_min_duration_s;
         }
@@ -415,25 +424,9 @@ fn update_rest<R: Real>(
 
 impl<R: Real> AttitudeEstimator<R> for PiSlerp<R> {
     fn update(&mut self, sample: &Sample<R>) {
-        let checked = match check(sample, self.coefficients.max_dt_s) {
-            Ok(c) => c,
-            Err(mut status) => {
-                status.initialising = !self.state.initialised;
-                self.status = status;
-                return;
-            }
-        };
-        // Multi-rate correction (`correction_interval_s`): is this sample's correction due (the
-        // interval elapsed, within half a sample, and the accelerometer usable)?
-        let elapsed_s = self.state.since_correction_s + checked.dt_s;
-        let k = &self.coefficients;
-        let time_due = elapsed_s + checked.dt_s * R::HALF >= k.correction_interval_s;
-        let due = k.correct_every_sample || (time_due && checked.acc_m_s2.is_some());
-        if self.state.initialised && !due {
-            self.propagate_only(&checked, elapsed_s, time_due);
-            return;
+        if !self.step_between_corrections(sample) {
+            self.checked_step(sample);
         }
-        self.correction_step(sample, checked, elapsed_s);
     }
 
     fn attitude(&self) -> R::Quat {
@@ -451,6 +444,67 @@ impl<R: Real> AttitudeEstimator<R> for PiSlerp<R> {
 }
 
 impl<R: Real> PiSlerp<R> {
+    /// The usual step between two corrections, taken straight from the sample: when the filter is
+    /// initialised, `dt_s` is positive and within `max_dt_s`, the gyro finite and the correction
+    /// not yet due, it does what [`checked_step`](Self::checked_step) would do for that sample
+    /// ([`check`], then [`propagate`](Self::propagate)), bit for bit, and returns
+    /// `true`; otherwise it returns `false` having changed nothing. Three quarters of the steps at
+    /// the default interval and 60 Hz take this path, so it skips what the general path spends on
+    /// building the checked sample and choosing among its outcomes (measured with
+    /// benches/step_instructions.sh and tools/callgrind_paths.py, f32: 221 -> 193 instructions
+    /// for a step between corrections, the correction step 27 more).
+    #[inline(always)]
+    fn step_between_corrections(&mut self, s: &Sample<R>) -> bool {
+        let k = &self.coefficients;
+        let (dt_s, g) = (s.dt_s, s.gyr_rad_s);
+        let elapsed_s = self.state.since_correction_s + dt_s;
+        // `x - x` is 0 for a finite `x` and NaN otherwise (as in `check`); a NaN `dt_s` fails the
+        // comparisons. At `correction_interval_s == 0` the last test always fails.
+        #[allow(clippy::eq_op)]
+        let finite = (g.x() - g.x()) + (g.y() - g.y()) + (g.z() - g.z()) == R::ZERO;
+        if !(finite
+            && dt_s > R::ZERO
+            && dt_s <= k.max_dt_s
+            && self.state.initialised
+            && elapsed_s + dt_s * R::HALF < k.correction_interval_s)
+        {
+            return false;
+        }
+        let mut status = Status { correction_skipped: true, ..Status::default() };
+        let acc = Some(s.acc_m_s2).filter(|a| usable(*a));
+        status.acc_rejected = acc.is_none();
+        status.mag_rejected = s.mag_nt.is_some_and(|m| !usable(m));
+        self.propagate(dt_s, g, acc, elapsed_s, false, status);
+        true
+    }
+
+    /// Every step but the usual one between corrections ([`step_between_corrections`]
+    /// (Self::step_between_corrections)): the input checks, then the step between corrections or
+    /// the correction. Out of line, so that the usual step's code stays small.
+    #[inline(never)]
+    fn checked_step(&mut self, sample: &Sample<R>) {
+        let checked = match check(sample, self.coefficients.max_dt_s) {
+            Ok(c) => c,
+            Err(mut status) => {
+                status.initialising = !self.state.initialised;
+                self.status = status;
+                return;
+            }
+        };
+        // Multi-rate correction (`correction_interval_s`): is this sample's correction due (the
+        // interval elapsed, within half a sample, and the accelerometer usable)?
+        let elapsed_s = self.state.since_correction_s + checked.dt_s;
+        let k = &self.coefficients;
+        let time_due = elapsed_s + checked.dt_s * R::HALF >= k.correction_interval_s;
+        let due = k.correct_every_sample || (time_due && checked.acc_m_s2.is_some());
+        if self.state.initialised && !due {
+            let c = &checked;
+            self.propagate(c.dt_s, c.gyr_rad_s, c.acc_m_s2, elapsed_s, time_due, c.status);
+            return;
+        }
+        self.correction_step(sample, checked, elapsed_s);
+    }
+
     /// The full step of a sample whose correction is due (every sample before initialisation and
     /// at `correction_interval_s == 0`): propagation and the accelerometer/magnetometer
     /// correction, with gains for the time since the last correction (`elapsed_s`, this sample's
@@ -577,7 +631,7 @@ impl<R: Real> PiSlerp<R> {
         }
 
         // The reference field: the sample's, else our own from the first magnetometer reading.
-        let given_ref = sample.mag_ref_ned_nt.filter(|m| crate::input::usable(*m));
+        let given_ref = sample.mag_ref_ned_nt.filter(|m| usable(*m));
         let mag_ref = given_ref.or(self.state.own_mag_ref_ned);
         // Magnetometer-bias loop (improvement, `mag_bias.rs`): against a given reference only.
         let mag = match (mag, given_ref, k.k_mag_bias) {

@@ -102,8 +102,17 @@ impl GyroStep {
                 Self::SmallRotations => q * small_rotations(theta),
             }
         } else {
-            self.apply(q, omega_rad_s, dt_s)
+            self.apply_large(q, omega_rad_s, dt_s)
         }
+    }
+
+    /// [`apply`](Self::apply) out of line, for the rare large rotation between corrections: kept
+    /// out of the usual step, whose code it would otherwise fill with the registers and stack
+    /// space of the trigonometric step.
+    #[cold]
+    #[inline(never)]
+    fn apply_large<Q: Quaternion>(self, q: Q, omega_rad_s: Q::Vec3, dt_s: Q::Real) -> Q {
+        self.apply(q, omega_rad_s, dt_s)
     }
 }
 
