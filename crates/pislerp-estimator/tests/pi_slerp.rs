@@ -597,10 +597,13 @@ fn small_rotation_and_exact_steps_agree_on_a_slow_turn() {
         let mut f = PiSlerp::<f64>::new(p, 1.0 / 60.0, given(turn_start(0.3))).unwrap();
         rms(&run(&mut f, &samples))
     };
-    // The exact step follows the exact rates; eq. 5's second-order error (about 2e-7 rad a step
-    // here, always the same way) is held by the correction at a steady few 1e-5 rad.
+    // The exact step follows the exact rates (what is left, 1.2e-6 rad, is the second order of
+    // the interval's mean readings turned to the correction's sample, `interval_readings`: with
+    // the default correction every 0.2 s or 2 deg it is 7 samples here; below 1e-6 at the old
+    // default of 0.05 s); eq. 5's second-order error (about 2e-7 rad a step here, always the same
+    // way) is held by the correction at a steady few 1e-5 rad.
     let (exact, small) = (run_with(GyroStep::Exact), run_with(GyroStep::SmallRotations));
-    assert!(exact < 1e-6, "{exact}");
+    assert!(exact < 2e-6, "{exact}");
     assert!(small < 5e-4 && small > exact, "{small}");
 }
 

@@ -331,3 +331,73 @@ fn interval_mean_tracks_a_tumbling_body_like_every_sample_correction() {
     }
     assert!(every < 0.5, "{every}");
 }
+
+/// A level body spinning about the vertical at `rate_rad_s`, sampled at 100 Hz for `seconds`,
+/// exact readings.
+fn spinning(rate_rad_s: f64, seconds: f64) -> Vec<(Sample<f64>, DQuat)> {
+    let dt = 0.01;
+    (0..(seconds / dt) as usize)
+        .map(|i| {
+            let q = DQuat::from_rotation_z(rate_rad_s * (i + 1) as f64 * dt);
+            let (acc, mag) = readings(q, DVec3::ZERO);
+            let gyr = DVec3::new(0.0, 0.0, rate_rad_s);
+            (Sample::new(dt, gyr, acc).with_mag(mag).with_mag_reference(MAG_REF), q)
+        })
+        .collect()
+}
+
+#[test]
+fn a_fast_rotation_corrects_before_the_interval_is_over() {
+    let samples = spinning(20f64.to_radians(), 10.0);
+    let corrected_at = |max_rotation_deg: f64| {
+        let params = PiSlerpParams { correction_max_rotation_deg: max_rotation_deg, ..with_interval(1.0) };
+        let mut f = PiSlerp::<f64>::new(params, 0.01, Initialisation::Given(DQuat::IDENTITY)).unwrap();
+        let mut at = Vec::new();
+        for (i, (s, _)) in samples.iter().enumerate() {
+            f.update(s);
+            if !f.status().correction_skipped {
+                at.push(i);
+            }
+        }
+        at
+    };
+    // 20 deg/s at 100 Hz is 0.2 deg a sample: the 10th sample since a correction makes 2 deg,
+    // past the 1.9 deg trigger; without the trigger, every 100th sample (the 1 s interval).
+    assert_eq!(corrected_at(1.9), (0..1000).filter(|i| i % 10 == 9).collect::<Vec<_>>());
+    assert_eq!(corrected_at(f64::INFINITY), (0..1000).filter(|i| i % 100 == 99).collect::<Vec<_>>());
+}
+
+#[test]
+fn the_correction_takes_the_interval_mean_of_the_magnetometer() {
+    // A still, level body; its magnetometer reads the field plus 1 uT along body y on even
+    // samples and minus it on odd ones. A correction every 0.2 s at 100 Hz covers 20 readings,
+    // whose mean is the field: the heading stays. The correcting sample's own reading (always an
+    // odd one) would turn the heading by about 1000 / 17884 rad, 3.2 deg.
+    let q0 = DQuat::from_rotation_z(0.3);
+    let mut samples = stationary(q0, 60.0, 100.0, DVec3::ZERO);
+    for (i, (s, _)) in samples.iter_mut().enumerate() {
+        let d = if i % 2 == 0 { 1000.0 } else { -1000.0 };
+        s.mag_nt = s.mag_nt.map(|m| m + DVec3::new(0.0, d, 0.0));
+    }
+    let params = PiSlerpParams {
+        gains: Gains::TimeConstants { tau_s: 2.0, bias_tau_s: 60.0 },
+        mag_gate: None,
+        hard_iron: None,
+        ..with_interval(0.2)
+    };
+    let mut f = PiSlerp::<f64>::new(params, 0.01, Initialisation::Given(q0)).unwrap();
+    let err = run(&mut f, &samples);
+    let worst_last_10_s = err[err.len() - 1000..].iter().fold(0.0f64, |m, e| m.max(*e));
+    assert!(worst_last_10_s < 0.05f64.to_radians(), "{} deg", worst_last_10_s.to_degrees());
+}
+
+#[test]
+fn correction_max_rotation_is_checked() {
+    for bad in [0.0, -1.0, f64::NAN] {
+        let params = PiSlerpParams { correction_max_rotation_deg: bad, ..PiSlerpParams::default() };
+        let e = PiSlerp::<f64>::new(params, 0.01, Initialisation::FirstSample).unwrap_err();
+        assert_eq!(e.name, "correction_max_rotation_deg");
+    }
+    let off = PiSlerpParams { correction_max_rotation_deg: f64::INFINITY, ..PiSlerpParams::default() };
+    assert!(PiSlerp::<f64>::new(off, 0.01, Initialisation::FirstSample).is_ok());
+}

@@ -126,6 +126,8 @@ pub struct PiSlerpSpec {
     pub max_dt_s: Option<f64>,
     /// Time between accelerometer/magnetometer corrections, s (0: every sample).
     pub correction_interval_s: Option<f64>,
+    /// Largest rotation between corrections, deg (`inf`: the interval alone decides).
+    pub correction_max_rotation_deg: Option<f64>,
 }
 
 /// `pi-slerp` starting points.
@@ -338,6 +340,9 @@ impl EstimatorSpec {
         }
         if let Some(v) = spec.correction_interval_s {
             p.correction_interval_s = v;
+        }
+        if let Some(v) = spec.correction_max_rotation_deg {
+            p.correction_max_rotation_deg = v;
         }
         p
     }

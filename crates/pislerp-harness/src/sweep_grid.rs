@@ -73,6 +73,7 @@ pub fn valid_parameters(kind: &str) -> &'static [&'static str] {
             "mag_bias_tau_s",
             "max_dt_s",
             "correction_interval_s",
+            "correction_max_rotation_deg",
         ],
         "mahony" => &["kp_per_s", "ki_per_s2", "use_mag"],
         "madgwick" => &["beta_rad_s", "use_mag"],

@@ -31,18 +31,26 @@
 //! `hard_iron.rs` and the bias loop against the given reference of `mag_bias.rs`) and the
 //! accelerometer's estimated bias.
 //!
-//! ## Multi-rate correction (`correction_interval_s`)
+//! ## Multi-rate correction (`correction_interval_s`, `correction_max_rotation_deg`)
 //! Steps 2-7 and the estimators around them (accelerometer bias, angle of attack, magnetometer
-//! gate, hard-iron fit, rest detection) run once per `correction_interval_s` (default 0.05 s; 0:
-//! every sample, the paper's filter, bit for bit the filter before this option): every sample
-//! takes step 1 (without renormalisation between corrections,
-//! [`GyroStep::apply_between_corrections`]) and adds its accelerometer and gyro readings to the
-//! interval's sums, and the first sample with a usable accelerometer once the interval has
-//! elapsed corrects with the interval's mean readings and with every gain computed for the
-//! elapsed time, so the filter's time constants keep their meaning in seconds. Those samples
-//! report `Status::correction_skipped`. The step between corrections costs about a sixth of a
-//! correction step (benches/README.md); the accuracy cost of each interval is measured in
-//! `configs/sweeps/pi-slerp-correction-interval.md`.
+//! gate, hard-iron fit, rest detection) run once per correction: at most `correction_interval_s`
+//! apart (default 0.2 s; 0: every sample, the paper's filter, bit for bit the filter before this
+//! option), and sooner once the gyro has turned by `correction_max_rotation_deg` (default 2 deg)
+//! since the last one. Every sample takes step 1 (without renormalisation between corrections,
+//! [`GyroStep::apply_between_corrections`]) and adds its accelerometer, gyro and magnetometer
+//! readings to the interval's sums; the first sample with a usable accelerometer once a
+//! correction is due corrects with the interval's mean readings (turned to its own body frame)
+//! and with every gain computed for the elapsed time, so the filter's time constants keep their
+//! meaning in seconds. Those samples report `Status::correction_skipped`. The usual step between
+//! corrections takes a short path straight from the sample (`step_between_corrections`, bit for
+//! bit the checked path); it costs about an eighth of a correction step (benches/README.md).
+//! Why the rotation trigger: the mean of the accelerometer stands for gravity at the interval's
+//! middle only to first order in the interval's rotation, so a fixed long interval loses
+//! accuracy in fast rotation (BROAD's fast trials), while slow flight needs no more than a few
+//! corrections a second. The accuracy of each setting is measured in
+//! `configs/sweeps/pi-slerp-correction-rotation.md` (and, for the interval alone, with the
+//! magnetometer reading of the correction's sample instead of the mean,
+//! `configs/sweeps/pi-slerp-correction-interval.md`).
 //!
 //! ## How eqs. 28-29 are read
 //! In the available text the PI law's equations are garbled. Read as written in the rest of the
@@ -140,6 +148,11 @@ pub struct PiSlerpState<R: Real> {
     pub gyr_sum_rad_s: R::Vec3,
     /// How many readings the two sums hold.
     pub readings_since_correction: u32,
+    /// Sum of the usable magnetometer readings since the last correction, body frame, the
+    /// magnetometer's unit.
+    pub mag_sum_nt: R::Vec3,
+    /// How many readings `mag_sum_nt` holds.
+    pub mag_readings_since_correction: u32,
     /// Whether every sample since the last correction met the rest conditions (rest detection
     /// judges every sample, the timer advances at corrections).
     pub still_since_correction: bool,
@@ -200,6 +213,8 @@ impl<R: Real> PiSlerp<R> {
             acc_sum_m_s2: R::Vec3::ZERO,
             gyr_sum_rad_s: R::Vec3::ZERO,
             readings_since_correction: 0,
+            mag_sum_nt: R::Vec3::ZERO,
+            mag_readings_since_correction: 0,
             still_since_correction: true,
         }
     }
@@ -231,6 +246,7 @@ impl<R: Real> PiSlerp<R> {
             && state.since_correction_s.is_finite()
             && state.acc_sum_m_s2.is_finite()
             && state.gyr_sum_rad_s.is_finite()
+            && state.mag_sum_nt.is_finite()
             && state.acc_lowpass_ned_m_s2.is_none_or(|v| v.is_finite())
             && state.airspeed_lp_m_s.is_none_or(|v| v.is_finite())
             && state.own_mag_ref_ned.is_none_or(|v| v.is_finite())
@@ -306,6 +322,23 @@ impl<R: Real> PiSlerp<R> {
         }
     }
 
+    /// The magnetometer reading a correction uses: this sample's, or after samples between
+    /// corrections the mean of the interval's usable readings with this one: one reading in `n`
+    /// would leave the heading `n` times the magnetometer's noise variance per correction
+    /// (measured on BROAD, `configs/sweeps/pi-slerp-correction-rotation.md`). Not yet turned to
+    /// this sample's body frame: the hard-iron fit takes the mean as it is (the turn is for the
+    /// earth-fixed field only, [`turn_field`]). `None` when this sample has no reading (the
+    /// interval's readings are then dropped: the correction corrects tilt only). Clears the sum.
+    #[inline]
+    fn interval_mag(&mut self, mag: Option<R::Vec3>) -> Option<R::Vec3> {
+        let n = core::mem::replace(&mut self.state.mag_readings_since_correction, 0);
+        let sum = core::mem::replace(&mut self.state.mag_sum_nt, R::Vec3::ZERO);
+        match mag {
+            Some(m) if n > 0 => Some((sum + m) * (R::ONE / R::from_f64(f64::from(n + 1)))),
+            m => m,
+        }
+    }
+
     /// A step between corrections (`correction_interval_s`): the gyro propagation with the
     /// integral's correction (eqs. 5, 28), the readings added to the interval's sums, and rest
     /// detection's conditions judged on them. `elapsed_s` is the time since the last correction
@@ -313,15 +346,8 @@ impl<R: Real> PiSlerp<R> {
     /// correction is deferred) takes the renormalised full gyro step, the others the step without
     /// renormalisation ([`GyroStep::apply_between_corrections`]).
     #[inline(always)]
-    fn propagate(
-        &mut self,
-        dt_s: R,
-        gyr_rad_s: R::Vec3,
-        acc_m_s2: Option<R::Vec3>,
-        elapsed_s: R,
-        overdue: bool,
-        mut status: Status,
-    ) {
+    fn propagate(&mut self, readings: SampleReadings<R>, elapsed_s: R, overdue: bool, mut status: Status) {
+        let SampleReadings { dt_s, gyr_rad_s, acc_m_s2, acc_usable, mag_nt, mag_usable } = readings;
         let k = &self.coefficients;
         let omega = gyr_rad_s + self.state.bias_correction_rad_s;
         let q = self.state.attitude;
@@ -331,16 +357,22 @@ impl<R: Real> PiSlerp<R> {
             self.params.gyro_step.apply_between_corrections(q, omega, dt_s)
         };
         self.state.since_correction_s = elapsed_s;
-        if let Some(a) = acc_m_s2 {
-            self.state.acc_sum_m_s2 = self.state.acc_sum_m_s2 + a;
+        if acc_usable {
+            self.state.acc_sum_m_s2 = self.state.acc_sum_m_s2 + acc_m_s2;
             self.state.gyr_sum_rad_s = self.state.gyr_sum_rad_s + gyr_rad_s;
             // (Saturating: a stream whose tiny intervals never add up to the interval must not
             // overflow; the mean is then of the last 2^32 - 1 readings' sums, still finite.)
             self.state.readings_since_correction = self.state.readings_since_correction.saturating_add(1);
         }
+        if mag_usable {
+            self.state.mag_sum_nt = self.state.mag_sum_nt + mag_nt;
+            self.state.mag_readings_since_correction =
+                self.state.mag_readings_since_correction.saturating_add(1);
+        }
         status.correction_skipped = true;
         if k.rest_on {
-            let still = self.state.still_since_correction && still(gyr_rad_s, acc_m_s2, k);
+            let still =
+                self.state.still_since_correction && still(gyr_rad_s, acc_usable.then_some(acc_m_s2), k);
             self.state.still_since_correction = still;
             status.at_rest = still && self.state.rest_time_s >= k.rest_min_duration_s;
         }
@@ -375,6 +407,41 @@ fn remove_hard_iron<R: Real>(
         Some(c) => m - c,
         None => m,
     }
+}
+
+/// The interval's mean magnetometer reading `m` (hard iron removed) turned from the body frame
+/// of the interval's middle to this sample's by the rotation vector `lag_rad`, like the
+/// accelerometer's mean ([`PiSlerp::interval_readings`]): to first order, `m - lag x (m - b)`.
+/// Only the earth-fixed field turns with the body; the magnetometer-bias estimate `b` is
+/// body-fixed, so it is kept out of the turn.
+#[inline]
+fn turn_field<V: Vector3>(m: V, bias: V, lag_rad: V) -> V {
+    m - lag_rad.cross(m - bias)
+}
+
+/// One sample's readings as the step between corrections takes them ([`PiSlerp::propagate`]):
+/// each vector with whether it is usable (finite, non-zero; the vector is not used otherwise), so
+/// that the usual step has no `Option` to build.
+#[derive(Debug, Clone, Copy)]
+struct SampleReadings<R: Real> {
+    /// Sample interval (bounded), s.
+    dt_s: R,
+    /// Gyro, rad/s (finite).
+    gyr_rad_s: R::Vec3,
+    /// Accelerometer, m/s^2.
+    acc_m_s2: R::Vec3,
+    /// Whether `acc_m_s2` is usable.
+    acc_usable: bool,
+    /// Magnetometer, its unit.
+    mag_nt: R::Vec3,
+    /// Whether a magnetometer reading was given and is usable.
+    mag_usable: bool,
+}
+
+/// A checked reading as the vector and whether it is usable (zero when not).
+#[inline(always)]
+fn with_usable<V: Vector3>(v: Option<V>) -> (V, bool) {
+    v.map_or((V::ZERO, false), |v| (v, true))
 }
 
 /// The readings a correction uses ([`PiSlerp::interval_readings`]).
@@ -466,16 +533,32 @@ impl<R: Real> PiSlerp<R> {
             && dt_s > R::ZERO
             && dt_s <= k.max_dt_s
             && self.state.initialised
-            && elapsed_s + dt_s * R::HALF < k.correction_interval_s)
+            && elapsed_s + dt_s * R::HALF < k.correction_interval_s
+            && !self.rotation_due(g, dt_s))
         {
             return false;
         }
-        let mut status = Status { correction_skipped: true, ..Status::default() };
-        let acc = Some(s.acc_m_s2).filter(|a| usable(*a));
-        status.acc_rejected = acc.is_none();
-        status.mag_rejected = s.mag_nt.is_some_and(|m| !usable(m));
-        self.propagate(dt_s, g, acc, elapsed_s, false, status);
+        let acc_usable = usable(s.acc_m_s2);
+        let mag = s.mag_nt.unwrap_or(R::Vec3::ZERO);
+        let mag_usable = s.mag_nt.is_some() && usable(mag);
+        let status = Status {
+            acc_rejected: !acc_usable,
+            mag_rejected: s.mag_nt.is_some() && !mag_usable,
+            ..Status::default()
+        };
+        let readings =
+            SampleReadings { dt_s, gyr_rad_s: g, acc_m_s2: s.acc_m_s2, acc_usable, mag_nt: mag, mag_usable };
+        self.propagate(readings, elapsed_s, false, status);
         true
+    }
+
+    /// Whether the gyro has turned by more than `correction_max_rotation_deg` since the last
+    /// correction, this sample included: `|(sum of the readings) dt|` against the limit, compared
+    /// squared.
+    #[inline(always)]
+    fn rotation_due(&self, gyr_rad_s: R::Vec3, dt_s: R) -> bool {
+        ((self.state.gyr_sum_rad_s + gyr_rad_s) * dt_s).length_squared()
+            >= self.coefficients.correction_max_rotation2
     }
 
     /// Every step but the usual one between corrections ([`step_between_corrections`]
@@ -495,11 +578,22 @@ impl<R: Real> PiSlerp<R> {
         // interval elapsed, within half a sample, and the accelerometer usable)?
         let elapsed_s = self.state.since_correction_s + checked.dt_s;
         let k = &self.coefficients;
-        let time_due = elapsed_s + checked.dt_s * R::HALF >= k.correction_interval_s;
+        let time_due = elapsed_s + checked.dt_s * R::HALF >= k.correction_interval_s
+            || self.rotation_due(checked.gyr_rad_s, checked.dt_s);
         let due = k.correct_every_sample || (time_due && checked.acc_m_s2.is_some());
         if self.state.initialised && !due {
             let c = &checked;
-            self.propagate(c.dt_s, c.gyr_rad_s, c.acc_m_s2, elapsed_s, time_due, c.status);
+            let ((acc_m_s2, acc_usable), (mag_nt, mag_usable)) =
+                (with_usable(c.acc_m_s2), with_usable(c.mag));
+            let readings = SampleReadings {
+                dt_s: c.dt_s,
+                gyr_rad_s: c.gyr_rad_s,
+                acc_m_s2,
+                acc_usable,
+                mag_nt,
+                mag_usable,
+            };
+            self.propagate(readings, elapsed_s, time_due, c.status);
             return;
         }
         self.correction_step(sample, checked, elapsed_s);
@@ -521,9 +615,15 @@ impl<R: Real> PiSlerp<R> {
         let readings = self.interval_readings(&checked, elapsed_s);
         let (acc_reading, gyr) = (readings.acc_m_s2, readings.gyr_rad_s);
         self.refresh_coefficients(gain_dt_s);
+        let mag_reading = self.interval_mag(checked.mag);
         let k = &self.coefficients;
-        let mag = match (checked.mag, self.params.hard_iron) {
+        let mag = match (mag_reading, self.params.hard_iron) {
             (Some(m), Some(h)) => Some(remove_hard_iron(&mut self.state, m, gain_dt_s, k, &h, sample)),
+            (m, _) => m,
+        };
+
+        let mag = match (mag, readings.lag_rad) {
+            (Some(m), Some(lag)) => Some(turn_field(m, self.state.mag_bias_nt, lag)),
             (m, _) => m,
         };
 

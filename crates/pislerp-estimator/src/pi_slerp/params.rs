@@ -263,16 +263,18 @@ pub struct PiSlerpParams {
     pub max_dt_s: f64,
     /// Gravity, m/s^2 (default 9.80665): the unit `g` of the accelerometer gate.
     pub gravity_m_s2: f64,
-    /// Time between two accelerometer/magnetometer corrections, s, in [0, 1] (default 0.05, from
-    /// the sweep in `configs/sweeps/pi-slerp-correction-interval.md`; 0: a correction at every
-    /// sample, the paper's filter). Every sample propagates the attitude with the gyro and the
+    /// Longest time between two accelerometer/magnetometer corrections, s, in [0, 1] (default 0.2,
+    /// with `correction_max_rotation_deg` 2, from the sweep in
+    /// `configs/sweeps/pi-slerp-correction-rotation.md`; 0: a correction at every sample, the
+    /// paper's filter). Every sample propagates the attitude with the gyro and the
     /// integral's bias correction (eqs. 5, 28); the rest of the step (centripetal correction,
     /// gates, low-pass, the accelerometer/magnetometer attitude, error, integral, SLERP, the
     /// accelerometer-bias and angle-of-attack estimates, the magnetometer gate, the hard-iron fit,
     /// rest detection) runs at the first sample with a usable accelerometer once this interval has
-    /// elapsed (within half a sample, so 0.05 s at 60 Hz is every 3rd sample), on the interval's
-    /// mean accelerometer and gyro readings (an anti-aliasing box-car, turned to the sample's body
-    /// frame; the magnetometer and airspeed of the sample itself), with every gain computed for the time elapsed since the last correction (at
+    /// elapsed (within half a sample, so 0.2 s at 60 Hz is every 12th sample) or the gyro has turned
+    /// by `correction_max_rotation_deg`, on the interval's
+    /// mean accelerometer, gyro and magnetometer readings (an anti-aliasing box-car, turned to the
+    /// sample's body frame; the airspeed of the sample itself), with every gain computed for the time elapsed since the last correction (at
     /// most `max(correction_interval_s, dt)`: the time of an accelerometer outage adds no gain,
     /// as it adds none at every-sample correction). Time-constant gains are then
     /// `1 - exp(-elapsed/tau)` and rate gains `elapsed/(tau tau_b)`, so the behaviour in seconds
@@ -283,6 +285,16 @@ pub struct PiSlerpParams {
     /// of the gyro step, and the attitude errors it removes (gyro bias, noise walk) grow over
     /// seconds, not samples.
     pub correction_interval_s: f64,
+    /// Largest rotation between two corrections, deg (default 2, from the sweep in
+    /// `configs/sweeps/pi-slerp-correction-rotation.md`; infinity: the interval
+    /// alone decides). A correction is also due, before `correction_interval_s` has elapsed, once
+    /// the gyro readings summed since the last correction, times the sample interval, make a
+    /// rotation vector longer than this: the interval's mean accelerometer stands for gravity at
+    /// the interval's middle only to first order in that rotation (`interval_readings` in
+    /// `mod.rs`), so a fast rotation corrects more often and a slow one no more than the interval
+    /// asks. (The sum holds the samples with a usable accelerometer; it is a trigger, not a
+    /// measurement.) No effect at `correction_interval_s == 0`.
+    pub correction_max_rotation_deg: f64,
 }
 
 impl Default for PiSlerpParams {
@@ -309,7 +321,8 @@ impl Default for PiSlerpParams {
             acc_bias_tau_s: Some(200.0),
             max_dt_s: 0.5,
             gravity_m_s2: STANDARD_GRAVITY_M_S2,
-            correction_interval_s: 0.05,
+            correction_interval_s: 0.2,
+            correction_max_rotation_deg: 2.0,
         }
     }
 }
@@ -336,6 +349,7 @@ impl PiSlerpParams {
             error_gain_ref_deg: None,
             mag_bias_tau_s: None,
             correction_interval_s: 0.0,
+            correction_max_rotation_deg: f64::INFINITY,
             ..Self::default()
         }
     }
@@ -429,6 +443,14 @@ impl PiSlerpParams {
         positive("max_dt_s", self.max_dt_s)?;
         positive("gravity_m_s2", self.gravity_m_s2)?;
         in_range("correction_interval_s", self.correction_interval_s, 0.0, 1.0, "an interval in [0, 1] s")?;
+        // Infinity is allowed: no rotation trigger.
+        if !(self.correction_max_rotation_deg > 0.0) {
+            return Err(ConfigError {
+                name: "correction_max_rotation_deg",
+                expected: "a value > 0 (inf: no rotation trigger)",
+                got: self.correction_max_rotation_deg,
+            });
+        }
         Ok(())
     }
 }
@@ -496,6 +518,8 @@ pub(crate) struct Coefficients<R> {
     pub k_mag_bias: Option<R>,
     /// Time between corrections, s (`correction_interval_s`).
     pub correction_interval_s: R,
+    /// `correction_max_rotation_deg` in rad, squared (infinity: off).
+    pub correction_max_rotation2: R,
     /// `correction_interval_s == 0`: every sample takes the full step, whatever its
     /// accelerometer (the step of the paper's filter, bit for bit).
     pub correct_every_sample: bool,
@@ -567,6 +591,9 @@ impl<R: Real> Coefficients<R> {
             inv_rate_gain_ref_s: R::from_f64(p.rate_gain_ref_deg_s.map_or(0.0, |w| 1.0 / w.to_radians())),
             max_bias_rad_s: R::from_f64(p.max_bias_deg_s.map_or(f64::INFINITY, f64::to_radians)),
             correction_interval_s: R::from_f64(p.correction_interval_s),
+            correction_max_rotation2: R::from_f64(
+                p.correction_max_rotation_deg.to_radians() * p.correction_max_rotation_deg.to_radians(),
+            ),
             correct_every_sample: p.correction_interval_s == 0.0,
         }
     }
