@@ -161,14 +161,22 @@ const BLOCKS: [&str; 13] = [
 /// them: the uncorrected accelerometer then fails the magnetometer's dip gate and the step takes
 /// the cheaper tilt-only path, so the difference would not be the correction's cost (one cross
 /// product).
-const VARIANTS: [&str; 7] = [
+const VARIANTS: [&str; 15] = [
     "step:default",
     "step:every-sample",
+    "step:interval-0.05s",
     "step:interval-1s",
+    "step:no-rotation-trigger",
     "step:no-mag-gate",
     "step:no-rest",
     "step:no-bias-limit",
     "step:no-mag-gate-no-rest-no-bias-limit",
+    "step:no-hard-iron",
+    "step:no-mag-bias",
+    "step:no-acc-bias",
+    "step:no-alpha-estimation",
+    "step:no-error-gain",
+    "step:no-acc-lowpass",
 ];
 
 fn main() -> ExitCode {
@@ -252,7 +260,15 @@ fn main() -> ExitCode {
             match v {
                 "step:default" => {}
                 "step:every-sample" => p.correction_interval_s = 0.0,
+                "step:interval-0.05s" => p.correction_interval_s = 0.05,
                 "step:interval-1s" => p.correction_interval_s = 1.0,
+                "step:no-rotation-trigger" => p.correction_max_rotation_deg = f64::INFINITY,
+                "step:no-hard-iron" => p.hard_iron = None,
+                "step:no-mag-bias" => p.mag_bias_tau_s = None,
+                "step:no-acc-bias" => p.acc_bias_tau_s = None,
+                "step:no-alpha-estimation" => p.alpha_estimation_tau_s = None,
+                "step:no-error-gain" => p.error_gain_ref_deg = None,
+                "step:no-acc-lowpass" => p.acc_lowpass_tau_s = None,
                 "step:no-mag-gate" => p.mag_gate = None,
                 "step:no-rest" => p.rest = None,
                 "step:no-bias-limit" => p.max_bias_deg_s = None,

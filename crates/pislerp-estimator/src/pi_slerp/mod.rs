@@ -346,8 +346,10 @@ impl<R: Real> PiSlerp<R> {
     /// correction is deferred) takes the renormalised full gyro step, the others the step without
     /// renormalisation ([`GyroStep::apply_between_corrections`]).
     #[inline(always)]
-    fn propagate(&mut self, readings: SampleReadings<R>, elapsed_s: R, overdue: bool, mut status: Status) {
+    fn propagate(&mut self, readings: SampleReadings<R>, elapsed_s: R, overdue: bool, status: Status) {
         let SampleReadings { dt_s, gyr_rad_s, acc_m_s2, acc_usable, mag_nt, mag_usable } = readings;
+        // (Stored first, `at_rest` set below: fewer values live across the step.)
+        self.status = Status { correction_skipped: true, ..status };
         let k = &self.coefficients;
         let omega = gyr_rad_s + self.state.bias_correction_rad_s;
         let q = self.state.attitude;
@@ -369,14 +371,12 @@ impl<R: Real> PiSlerp<R> {
             self.state.mag_readings_since_correction =
                 self.state.mag_readings_since_correction.saturating_add(1);
         }
-        status.correction_skipped = true;
         if k.rest_on {
             let still =
                 self.state.still_since_correction && still(gyr_rad_s, acc_usable.then_some(acc_m_s2), k);
             self.state.still_since_correction = still;
-            status.at_rest = still && self.state.rest_time_s >= k.rest_min_duration_s;
+            self.status.at_rest = still && self.state.rest_time_s >= k.rest_min_duration_s;
         }
-        self.status = status;
     }
 }
 
