@@ -9,6 +9,8 @@
 //! target/release/examples/sensors_loop 0
 //! # the same with profile lines dropped (e.g. the random terms):
 //! target/release/examples/sensors_loop 0 noise_density noise_std bias_rw bias_gm turn_on
+//! # the slow bias terms at another update interval (s; 0 = every sample; default 0.1 s):
+//! target/release/examples/sensors_loop 0 interval=0
 //! ```
 
 use std::hint::black_box;
@@ -30,9 +32,15 @@ fn run_samples(model: &mut SensorModel, inputs: &[TrueSensors], n: usize) {
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let n: usize = args.first().and_then(|a| a.parse().ok()).expect("usage: sensors_loop N [DROP...]");
-    let drop: Vec<&str> = args[1..].iter().map(String::as_str).collect();
-    let profile = SensorProfile::from_toml_str(&sensors_profile::profile_without(&drop), "sensors_loop")
+    let interval = args[1..].iter().find_map(|a| a.strip_prefix("interval=")).map(|v| {
+        let v: f64 = v.parse().expect("interval=SECONDS");
+        v
+    });
+    let drop: Vec<&str> =
+        args[1..].iter().map(String::as_str).filter(|a| !a.starts_with("interval=")).collect();
+    let mut profile = SensorProfile::from_toml_str(&sensors_profile::profile_without(&drop), "sensors_loop")
         .expect("profile");
+    profile.drift_update_interval_s = interval;
     let mut model = SensorModel::new(&profile, 42, 100.0).expect("model");
     let inputs = sensors_profile::truths(1024);
     if n > 0 {

@@ -160,6 +160,11 @@ pub struct MagnetometerConfig {
     pub signs: SignMode,
 }
 
+/// Default of [`SensorProfile::drift_update_interval_s`], s: the slow bias terms (random walk and
+/// Gauss-Markov) are propagated every 0.1 s and held in between (see [`crate::triad`] for the exact
+/// discretisation, what the hold changes, and why 0.1 s).
+pub const DEFAULT_DRIFT_UPDATE_INTERVAL_S: f64 = 0.1;
+
 /// A complete sensor profile: the three sensors of a 9-axis unit.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -167,6 +172,14 @@ pub struct SensorProfile {
     /// Free text: what the profile is and where its figures come from.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub description: Option<String>,
+    /// Update interval of the two slow bias terms (bias random walk and Gauss-Markov bias
+    /// instability) of all three sensors, s (>= 0, finite). Absent = [`DEFAULT_DRIFT_UPDATE_INTERVAL_S`]
+    /// (0.1 s). The terms are propagated with the exact discretisation for the interval and held
+    /// (zero-order hold) between updates; the interval is rounded to the nearest whole number of
+    /// samples, and anything below 1.5 samples (including 0) means every sample, which is the
+    /// sample-by-sample model bit for bit. Profiles without either term are not affected at all.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drift_update_interval_s: Option<f64>,
     /// Gyroscope errors.
     pub gyroscope: GyroscopeConfig,
     /// Accelerometer errors.
@@ -228,7 +241,8 @@ pub const MAGNETOMETER_KEYS: &[&str] = &[
 ];
 
 /// Top-level keys of a profile file.
-pub const PROFILE_KEYS: &[&str] = &["description", "gyroscope", "accelerometer", "magnetometer"];
+pub const PROFILE_KEYS: &[&str] =
+    &["description", "drift_update_interval_s", "gyroscope", "accelerometer", "magnetometer"];
 
 /// The words a unit suffix is made of.
 const UNIT_TOKENS: &[&str] = &["deg", "s", "s2", "m", "nt", "sqrt", "h", "hz", "percent"];

@@ -18,7 +18,10 @@
 
 use glam::{DMat3, DVec3};
 
-use crate::config::{AccelerometerConfig, GyroscopeConfig, MagnetometerConfig, SensorProfile, SignMode};
+use crate::config::{
+    AccelerometerConfig, DEFAULT_DRIFT_UPDATE_INTERVAL_S, GyroscopeConfig, MagnetometerConfig, SensorProfile,
+    SignMode,
+};
 use crate::error::ConfigError;
 use crate::per_axis::PerAxis;
 
@@ -68,6 +71,11 @@ pub struct TriadSpec {
     pub bias_gm_std: DVec3,
     /// Gauss-Markov correlation time, s; only read on axes whose `bias_gm_std` is non-zero.
     pub bias_gm_tau_s: DVec3,
+    /// Update interval of the random walk and the Gauss-Markov bias, s (finite, >= 0): rounded to
+    /// `M = max(1, round(interval * rate))` samples; both terms are propagated exactly over `M`
+    /// samples and held in between ([`crate::triad`]). `M = 1` (e.g. 0) = every sample. Default
+    /// [`crate::config::DEFAULT_DRIFT_UPDATE_INTERVAL_S`] (0.1 s), as for a profile file.
+    pub drift_update_interval_s: f64,
     /// Quantisation step, U; 0 on an axis = that axis is not quantised.
     pub lsb: DVec3,
     /// Range, U: output clamped to +-range; `f64::INFINITY` = no saturation on that axis.
@@ -91,6 +99,7 @@ impl Default for TriadSpec {
             bias_rw_per_sqrt_s: DVec3::ZERO,
             bias_gm_std: DVec3::ZERO,
             bias_gm_tau_s: DVec3::ONE,
+            drift_update_interval_s: DEFAULT_DRIFT_UPDATE_INTERVAL_S,
             lsb: DVec3::ZERO,
             range: DVec3::INFINITY,
             signs: SignMode::AsGiven,
@@ -202,6 +211,21 @@ impl Checker {
     }
 }
 
+/// The slow-term update interval: finite and >= 0, else an error naming `key`.
+fn check_drift_interval(key: &str, interval_s: f64) -> Result<f64, ConfigError> {
+    if !interval_s.is_finite() {
+        return Err(ConfigError::NotFinite { key: key.to_string(), value: interval_s });
+    }
+    if interval_s < 0.0 {
+        return Err(ConfigError::OutOfRange {
+            key: key.to_string(),
+            value: interval_s,
+            limit: ">= 0 s (0 = every sample)",
+        });
+    }
+    Ok(interval_s)
+}
+
 fn check_rate(sample_rate_hz: f64) -> Result<f64, ConfigError> {
     if sample_rate_hz.is_finite() && sample_rate_hz > 0.0 {
         Ok(sample_rate_hz)
@@ -235,6 +259,7 @@ impl TriadSpec {
                 .to_dvec3_scaled(DEG),
             bias_gm_std: gm_std,
             bias_gm_tau_s: gm_tau,
+            drift_update_interval_s: DEFAULT_DRIFT_UPDATE_INTERVAL_S,
             lsb: k.nonneg("lsb_deg_s", c.lsb_deg_s)?.to_dvec3_scaled(DEG),
             range: k.range("range_deg_s", c.range_deg_s, DEG)?,
             signs: c.signs,
@@ -265,6 +290,7 @@ impl TriadSpec {
             bias_rw_per_sqrt_s: k.nonneg("bias_rw_m_s2_sqrt_s", c.bias_rw_m_s2_sqrt_s)?.to_dvec3_scaled(1.0),
             bias_gm_std: gm_std,
             bias_gm_tau_s: gm_tau,
+            drift_update_interval_s: DEFAULT_DRIFT_UPDATE_INTERVAL_S,
             lsb: k.nonneg("lsb_m_s2", c.lsb_m_s2)?.to_dvec3_scaled(1.0),
             range: k.range("range_m_s2", c.range_m_s2, 1.0)?,
             signs: c.signs,
@@ -301,6 +327,7 @@ impl TriadSpec {
             bias_rw_per_sqrt_s: k.nonneg("bias_rw_nt_sqrt_s", c.bias_rw_nt_sqrt_s)?.to_dvec3_scaled(1.0),
             bias_gm_std: gm_std,
             bias_gm_tau_s: gm_tau,
+            drift_update_interval_s: DEFAULT_DRIFT_UPDATE_INTERVAL_S,
             lsb: k.nonneg("lsb_nt", c.lsb_nt)?.to_dvec3_scaled(1.0),
             range: k.range("range_nt", c.range_nt, 1.0)?,
             signs: c.signs,
@@ -322,6 +349,7 @@ impl TriadSpec {
         k.nonneg("turn_on_bias_std", axes(self.turn_on_bias_std))?;
         k.nonneg("bias_rw_per_sqrt_s", axes(self.bias_rw_per_sqrt_s))?;
         k.nonneg("bias_gm_std", axes(self.bias_gm_std))?;
+        check_drift_interval(&k.key("drift_update_interval_s"), self.drift_update_interval_s)?;
         for i in 0..3 {
             if self.bias_gm_std[i] != 0.0
                 && !(self.bias_gm_tau_s[i].is_finite() && self.bias_gm_tau_s[i] > 0.0)
@@ -346,11 +374,20 @@ impl TriadSpec {
 
 impl ProfileSpec {
     /// Resolves and checks a whole profile for `sample_rate_hz`.
+    /// The profile's `drift_update_interval_s` (absent = the default) goes to all three triads.
     pub fn from_profile(profile: &SensorProfile, sample_rate_hz: f64) -> Result<Self, ConfigError> {
+        let interval_s = check_drift_interval(
+            "drift_update_interval_s",
+            profile.drift_update_interval_s.unwrap_or(DEFAULT_DRIFT_UPDATE_INTERVAL_S),
+        )?;
+        let with_interval = |spec: TriadSpec| TriadSpec { drift_update_interval_s: interval_s, ..spec };
         Ok(Self {
-            gyroscope: TriadSpec::from_gyroscope(&profile.gyroscope, sample_rate_hz)?,
-            accelerometer: TriadSpec::from_accelerometer(&profile.accelerometer, sample_rate_hz)?,
-            magnetometer: TriadSpec::from_magnetometer(&profile.magnetometer, sample_rate_hz)?,
+            gyroscope: with_interval(TriadSpec::from_gyroscope(&profile.gyroscope, sample_rate_hz)?),
+            accelerometer: with_interval(TriadSpec::from_accelerometer(
+                &profile.accelerometer,
+                sample_rate_hz,
+            )?),
+            magnetometer: with_interval(TriadSpec::from_magnetometer(&profile.magnetometer, sample_rate_hz)?),
         })
     }
 }

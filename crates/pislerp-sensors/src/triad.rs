@@ -120,6 +120,29 @@ pub struct TriadModel {
     saturated_samples: [u64; 3],
     /// Index of the next sample in the drawn-ahead blocks; `BLOCK_SAMPLES` = draw the next block.
     next_in_block: usize,
+    /// Samples per update of the random walk and Gauss-Markov (`M >= 1`; 1 = every sample).
+    drift_every: u64,
+    /// Samples, from the next one on, that still use the current random-walk and Gauss-Markov
+    /// states before the next update (`1..=M`; only counted when `M > 1`).
+    drift_left: u64,
+    /// When `M > 1` and a slow term is on: the held `r + g` that samples add (`None` otherwise).
+    held_drift: Option<DVec3>,
+}
+
+/// The held sum of the slow terms that are on (`None` when neither is).
+fn held_sum(r: Option<DVec3>, g: Option<DVec3>) -> Option<DVec3> {
+    match (r, g) {
+        (Some(r), Some(g)) => Some(r + g),
+        (r, g) => r.or(g),
+    }
+}
+
+/// Samples per update of the slow bias terms for an interval of `interval_s` at `sample_rate_hz`:
+/// `max(1, round(interval_s * sample_rate_hz))` (nearest, halves away from zero; below 1.5 samples,
+/// including 0, = every sample; saturates at `u64::MAX` = one update in practice never).
+pub fn drift_update_samples(interval_s: f64, sample_rate_hz: f64) -> u64 {
+    // `as` saturates (and maps NaN to 0, which the checks upstream exclude).
+    ((interval_s * sample_rate_hz).round() as u64).max(1)
 }
 
 /// `f64::round_ties_even`, bit for bit, branch-free and without a call into the C library.
@@ -200,6 +223,9 @@ impl TriadModel {
         }
         spec.check(kind)?;
         let dt = 1.0 / sample_rate_hz;
+        // The slow terms' step: M samples (M = 1: `1.0 * dt` is `dt` exactly, today's model bit for bit).
+        let drift_every = drift_update_samples(spec.drift_update_interval_s, sample_rate_hz);
+        let drift_dt = drift_every as f64 * dt;
 
         // Signs of the constant errors: bits 0-2 bias, 3-5 scale factor, 6-8 misalignment.
         let bits = match spec.signs {
@@ -241,13 +267,13 @@ impl TriadModel {
         });
         let random_walk = (spec.bias_rw_per_sqrt_s != DVec3::ZERO).then(|| RandomWalk {
             draws: NormalStream::new(seed, kind, Stream::BiasRandomWalk),
-            step_std: (spec.bias_rw_per_sqrt_s * dt.sqrt()).to_array(),
+            step_std: (spec.bias_rw_per_sqrt_s * drift_dt.sqrt()).to_array(),
             state: [0.0; 3],
             block: [0.0; 3 * BLOCK_SAMPLES],
         });
         let gauss_markov = (spec.bias_gm_std != DVec3::ZERO).then(|| {
             let mut draws = NormalStream::new(seed, kind, Stream::GaussMarkov);
-            let phi = DVec3::from_array(spec.bias_gm_tau_s.to_array().map(|tau| libm::exp(-dt / tau)));
+            let phi = DVec3::from_array(spec.bias_gm_tau_s.to_array().map(|tau| libm::exp(-drift_dt / tau)));
             // Axes with std 0 get phi from the placeholder tau; their drive and state are 0.
             let drive_std = spec.bias_gm_std * (DVec3::ONE - phi * phi).map(f64::sqrt);
             let state = spec.bias_gm_std * draws.next3();
@@ -259,6 +285,14 @@ impl TriadModel {
                 block: [0.0; 3 * BLOCK_SAMPLES],
             }
         });
+        let held_drift = if drift_every > 1 {
+            held_sum(
+                random_walk.as_ref().map(|rw| DVec3::from_array(rw.state)),
+                gauss_markov.as_ref().map(|gm| DVec3::from_array(gm.state)),
+            )
+        } else {
+            None
+        };
         let quantiser = (spec.lsb != DVec3::ZERO).then(|| Quantiser {
             lsb: spec.lsb.to_array(),
             inv_lsb: spec.lsb.to_array().map(|l| if l > 0.0 { 1.0 / l } else { f64::INFINITY }),
@@ -275,12 +309,21 @@ impl TriadModel {
             range,
             saturated_samples: [0; 3],
             next_in_block: BLOCK_SAMPLES,
+            drift_every,
+            drift_left: drift_every,
+            held_drift,
         })
     }
 
     /// Which sensor this is.
     pub fn kind(&self) -> SensorKind {
         self.kind
+    }
+
+    /// Samples per update of the random walk and the Gauss-Markov bias (1 = every sample); see
+    /// [`drift_update_samples`].
+    pub fn drift_update_samples(&self) -> u64 {
+        self.drift_every
     }
 
     /// The constant affine part `(A, c)` of the model after the seeded signs and turn-on bias:
@@ -292,6 +335,9 @@ impl TriadModel {
 
     /// The current time-varying bias (random walk + Gauss-Markov), U; the value the next sample uses.
     pub fn drifting_bias(&self) -> DVec3 {
+        if self.drift_every > 1 {
+            return self.held_drift.unwrap_or(DVec3::ZERO);
+        }
         let k = self.next_in_block;
         let current = |block: &Block, after: [f64; 3]| {
             if k < BLOCK_SAMPLES { at(block, k) } else { DVec3::from_array(after) }
@@ -308,6 +354,10 @@ impl TriadModel {
     /// stay in registers.
     #[inline(never)]
     fn draw_block(&mut self) {
+        if self.drift_every > 1 {
+            self.draw_block_held();
+            return;
+        }
         self.next_in_block = 0;
         // Every stream's ChaCha8 reads first, back to back, then the normals straight into the blocks.
         if let Some(rw) = &mut self.random_walk {
@@ -376,6 +426,47 @@ impl TriadModel {
         }
     }
 
+    /// [`TriadModel::draw_block`] when the slow terms update every `M > 1` samples: only the
+    /// white noise is drawn ahead (the random walk and the Gauss-Markov are held, see
+    /// [`TriadModel::update_held_drift`]).
+    #[inline(never)]
+    fn draw_block_held(&mut self) {
+        self.next_in_block = 0;
+        if let Some(white) = &mut self.white {
+            white.draws.top_up();
+            white.draws.fill(&mut white.block);
+            for nk in white.block.chunks_exact_mut(3) {
+                for (n, s) in nk.iter_mut().zip(white.std) {
+                    *n *= s;
+                }
+            }
+        }
+    }
+
+    /// One update of the held slow terms, after every `M`-th sample (`M > 1`): three draws from
+    /// each term's own stream, `r += K sqrt(M dt) w`, `g = phi_M g + sigma sqrt(1 - phi_M^2) w`
+    /// (the recursions of the module docs with `dt` replaced by `M dt`), then the held sum
+    /// `r + g` that the next `M` samples add.
+    #[inline(never)]
+    fn update_held_drift(&mut self) {
+        self.drift_left = self.drift_every;
+        let r = self.random_walk.as_mut().map(|rw| {
+            let w = rw.draws.next3().to_array();
+            for a in 0..3 {
+                rw.state[a] += rw.step_std[a] * w[a];
+            }
+            DVec3::from_array(rw.state)
+        });
+        let g = self.gauss_markov.as_mut().map(|gm| {
+            let w = gm.draws.next3().to_array();
+            for a in 0..3 {
+                gm.state[a] = gm.phi[a] * gm.state[a] + gm.drive_std[a] * w[a];
+            }
+            DVec3::from_array(gm.state)
+        });
+        self.held_drift = held_sum(r, g);
+    }
+
     /// How many samples each axis has been clamped at its range so far.
     pub fn saturated_samples(&self) -> [u64; 3] {
         self.saturated_samples
@@ -400,11 +491,21 @@ impl TriadModel {
             self.next_in_block
         };
         self.next_in_block = k + 1;
-        if let Some(rw) = &self.random_walk {
-            y += at(&rw.block, k);
-        }
-        if let Some(gm) = &self.gauss_markov {
-            y += at(&gm.block, k);
+        if let Some(d) = self.held_drift {
+            // Slow terms held between updates every M > 1 samples.
+            y += d;
+            self.drift_left -= 1;
+            if self.drift_left == 0 {
+                self.update_held_drift();
+            }
+        } else {
+            // Every sample (M = 1), or no slow term on (then both are `None`).
+            if let Some(rw) = &self.random_walk {
+                y += at(&rw.block, k);
+            }
+            if let Some(gm) = &self.gauss_markov {
+                y += at(&gm.block, k);
+            }
         }
         if let Some(w) = &self.white {
             y += at(&w.block, k);
