@@ -451,18 +451,16 @@ impl TriadModel {
     fn update_held_drift(&mut self) {
         self.drift_left = self.drift_every;
         let r = self.random_walk.as_mut().map(|rw| {
-            let w = rw.draws.next3().to_array();
-            for a in 0..3 {
-                rw.state[a] += rw.step_std[a] * w[a];
-            }
-            DVec3::from_array(rw.state)
+            let r = DVec3::from_array(rw.state) + DVec3::from_array(rw.step_std) * rw.draws.next3();
+            rw.state = r.to_array();
+            r
         });
         let g = self.gauss_markov.as_mut().map(|gm| {
-            let w = gm.draws.next3().to_array();
-            for a in 0..3 {
-                gm.state[a] = gm.phi[a] * gm.state[a] + gm.drive_std[a] * w[a];
-            }
-            DVec3::from_array(gm.state)
+            let w = gm.draws.next3();
+            let g =
+                DVec3::from_array(gm.phi) * DVec3::from_array(gm.state) + DVec3::from_array(gm.drive_std) * w;
+            gm.state = g.to_array();
+            g
         });
         self.held_drift = held_sum(r, g);
     }

@@ -6,6 +6,7 @@ mod common;
 use common::profile;
 use glam::DVec3;
 use pislerp_sensors::allan::{allan_deviation_curve, log_spaced_cluster_sizes};
+use pislerp_sensors::config::DEFAULT_DRIFT_UPDATE_INTERVAL_S;
 use pislerp_sensors::{
     SensorKind, SensorModel, TriadModel, TriadSpec, TrueSensors, gauss_markov_allan_deviation,
     overlapping_allan_deviation,
@@ -68,14 +69,25 @@ fn angle_random_walk_is_recovered_at_one_second() {
     assert!((slope + 0.5).abs() < 0.05, "white-noise slope {slope}");
 }
 
+/// The slow-term update intervals the Allan checks run at: the default (held between updates) and
+/// 0 (every sample).
+const INTERVALS_S: [f64; 2] = [DEFAULT_DRIFT_UPDATE_INTERVAL_S, 0.0];
+
 #[test]
 fn rate_random_walk_has_slope_one_half() {
+    for interval_s in INTERVALS_S {
+        rate_random_walk_at(interval_s);
+    }
+}
+
+fn rate_random_walk_at(interval_s: f64) {
     // 2^21 samples at 100 Hz (5.8 h), rate random walk K with a small ARW (crossover 0.1 s).
     let k = 1e-4; // rad/s/sqrt(s)
     let n_arw = k * (0.1f64 / 3.0).sqrt();
     let spec = TriadSpec {
         noise_std: DVec3::splat(n_arw * 10.0),
         bias_rw_per_sqrt_s: DVec3::splat(k),
+        drift_update_interval_s: interval_s,
         ..TriadSpec::default()
     };
     let rate = 100.0;
@@ -90,18 +102,33 @@ fn rate_random_walk_has_slope_one_half() {
         // Level: K sqrt(tau / 3) at tau = 50 s within 25 % (about 400 independent clusters).
         let at50 = curve.iter().find(|p| p.tau_s == 50.0).unwrap();
         let want = k * (50.0f64 / 3.0).sqrt();
-        assert!((at50.deviation / want - 1.0).abs() < 0.25, "RRW level {} vs {want}", at50.deviation);
+        assert!(
+            (at50.deviation / want - 1.0).abs() < 0.25,
+            "interval {interval_s} s: RRW level {} vs {want}",
+            at50.deviation
+        );
     }
     let mean_slope = slopes.iter().sum::<f64>() / 3.0;
-    assert!((mean_slope - 0.5).abs() < 0.1, "RRW slope {mean_slope} (axes {slopes:?})");
+    assert!(
+        (mean_slope - 0.5).abs() < 0.1,
+        "interval {interval_s} s: RRW slope {mean_slope} (axes {slopes:?})"
+    );
 }
 
 #[test]
 fn gauss_markov_shows_its_bump_near_the_correlation_time() {
+    for interval_s in INTERVALS_S {
+        gauss_markov_bump_at(interval_s);
+    }
+}
+
+fn gauss_markov_bump_at(interval_s: f64) {
+    // tau_c = 2 s at 50 Hz; the default interval holds the term 5 samples (D = tau_c / 20).
     let (sigma, tau_c, rate) = (0.02, 2.0, 50.0);
     let spec = TriadSpec {
         bias_gm_std: DVec3::splat(sigma),
         bias_gm_tau_s: DVec3::splat(tau_c),
+        drift_update_interval_s: interval_s,
         ..TriadSpec::default()
     };
     let mut t = TriadModel::new(&spec, SensorKind::Accelerometer, 8, rate).unwrap();
@@ -114,14 +141,23 @@ fn gauss_markov_shows_its_bump_near_the_correlation_time() {
         // Theory: peak at 1.89 tau_c (3.8 s), value 0.617 sigma; the bump is flat, so allow a band.
         assert!(
             peak.tau_s > 1.89 * tau_c / 1.6 && peak.tau_s < 1.89 * tau_c * 1.6,
-            "peak at {} s",
+            "interval {interval_s} s: peak at {} s",
             peak.tau_s
         );
-        assert!((peak.deviation / (0.617 * sigma) - 1.0).abs() < 0.1, "peak value {}", peak.deviation);
+        assert!(
+            (peak.deviation / (0.617 * sigma) - 1.0).abs() < 0.1,
+            "interval {interval_s} s: peak value {}",
+            peak.deviation
+        );
         // The whole curve follows the theory from 0.2 tau_c to 10 tau_c.
         for p in curve.iter().filter(|p| p.tau_s >= 0.2 * tau_c && p.tau_s <= 10.0 * tau_c) {
             let want = gauss_markov_allan_deviation(sigma, tau_c, p.tau_s);
-            assert!((p.deviation / want - 1.0).abs() < 0.12, "tau {}: {} vs {want}", p.tau_s, p.deviation);
+            assert!(
+                (p.deviation / want - 1.0).abs() < 0.12,
+                "interval {interval_s} s, tau {}: {} vs {want}",
+                p.tau_s,
+                p.deviation
+            );
         }
     }
 }

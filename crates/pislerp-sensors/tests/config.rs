@@ -2,6 +2,7 @@
 
 mod common;
 
+use pislerp_sensors::config::DEFAULT_DRIFT_UPDATE_INTERVAL_S;
 use pislerp_sensors::{
     ConfigError, PerAxis, SensorModel, SensorProfile, SensorsSection, SignMode, builtin_profile, load_profile,
 };
@@ -154,6 +155,55 @@ fn other_value_errors_are_named() {
 }
 
 #[test]
+fn drift_update_interval_is_checked_and_named() {
+    // Absent = the default; 0 and any finite positive value are accepted.
+    let p = common::profile("[gyroscope]\nbias_rw_deg_s_sqrt_s = 1e-4\n");
+    assert_eq!(p.drift_update_interval_s, None);
+    let spec = pislerp_sensors::ProfileSpec::from_profile(&p, 100.0).unwrap();
+    assert_eq!(spec.gyroscope.drift_update_interval_s, DEFAULT_DRIFT_UPDATE_INTERVAL_S);
+    assert_eq!(DEFAULT_DRIFT_UPDATE_INTERVAL_S, 0.1);
+    for text in ["drift_update_interval_s = 0\n", "drift_update_interval_s = 2.5\n"] {
+        let p = common::profile(text);
+        let spec = pislerp_sensors::ProfileSpec::from_profile(&p, 100.0).unwrap();
+        let want = p.drift_update_interval_s.unwrap();
+        for t in [&spec.gyroscope, &spec.accelerometer, &spec.magnetometer] {
+            assert_eq!(t.drift_update_interval_s, want, "one interval for the three sensors");
+        }
+    }
+    // Negative, NaN, infinite: errors naming the key.
+    let e = err("drift_update_interval_s = -0.1\n");
+    assert!(matches!(&e, ConfigError::OutOfRange { key, .. } if key == "drift_update_interval_s"), "{e}");
+    for bad in ["nan", "inf", "-inf"] {
+        let e = err(&format!("drift_update_interval_s = {bad}\n"));
+        assert!(matches!(&e, ConfigError::NotFinite { key, .. } if key == "drift_update_interval_s"), "{e}");
+    }
+    // Without the unit, or inside a sensor section (it is a profile-wide key).
+    let e = err("drift_update_interval = 0.1\n");
+    assert!(
+        matches!(&e, ConfigError::MissingUnit { key, expected }
+        if key == "drift_update_interval" && expected.contains("drift_update_interval_s")),
+        "{e}"
+    );
+    let e = err("[gyroscope]\ndrift_update_interval_s = 0.1\n");
+    assert!(
+        matches!(&e, ConfigError::UnknownKey { key, .. } if key == "gyroscope.drift_update_interval_s"),
+        "{e}"
+    );
+    // A spec built by hand is checked too, naming the sensor.
+    let spec = pislerp_sensors::TriadSpec { drift_update_interval_s: f64::NAN, ..Default::default() };
+    let e = SensorModel::from_spec(
+        &pislerp_sensors::ProfileSpec { accelerometer: spec, ..Default::default() },
+        1,
+        100.0,
+    )
+    .unwrap_err();
+    assert!(
+        matches!(&e, ConfigError::NotFinite { key, .. } if key == "accelerometer.drift_update_interval_s"),
+        "{e}"
+    );
+}
+
+#[test]
 fn type_errors_give_a_line() {
     let e = err("[gyroscope]\n\nbias_deg_s = \"big\"\n");
     let text = e.to_string();
@@ -229,7 +279,14 @@ signs = "seeded"
     p2.accelerometer.noise_std_m_s2 = Some(PerAxis::splat(1.0));
     p2.accelerometer.noise_density_m_s2_sqrt_hz = Some(PerAxis::splat(1.0));
     p2.magnetometer.noise_std_nt = Some(PerAxis::splat(1.0));
+    p2.description = Some("all keys".to_string());
+    p2.drift_update_interval_s = Some(0.5);
     let table: toml::Table = toml::from_str(&toml::to_string(&p2).unwrap()).unwrap();
+    let top: Vec<&String> = table.keys().collect();
+    assert_eq!(top.len(), pislerp_sensors::config::PROFILE_KEYS.len(), "{top:?}");
+    for k in top {
+        assert!(pislerp_sensors::config::PROFILE_KEYS.contains(&k.as_str()), "{k} not in the key list");
+    }
     for (section, keys) in [
         ("gyroscope", GYROSCOPE_KEYS),
         ("accelerometer", ACCELEROMETER_KEYS),

@@ -108,7 +108,12 @@ fn turn_on_bias_is_drawn_once_per_run_with_the_configured_spread() {
 fn random_walk_increments_have_std_k_sqrt_dt() {
     let k = 2e-3;
     let rate = 100.0;
-    let spec = TriadSpec { bias_rw_per_sqrt_s: DVec3::splat(k), ..TriadSpec::default() };
+    // Every sample (interval 0).
+    let spec = TriadSpec {
+        bias_rw_per_sqrt_s: DVec3::splat(k),
+        drift_update_interval_s: 0.0,
+        ..TriadSpec::default()
+    };
     let mut t = TriadModel::new(&spec, SensorKind::Gyroscope, 9, rate).unwrap();
     let y: Vec<DVec3> = (0..100_001).map(|_| t.measure(DVec3::ZERO).0).collect();
     assert_eq!(y[0], DVec3::ZERO, "the walk starts at zero");
@@ -123,9 +128,11 @@ fn random_walk_increments_have_std_k_sqrt_dt() {
 #[test]
 fn gauss_markov_has_its_variance_and_correlation() {
     let (sigma, tau, rate) = (0.3, 0.5, 100.0);
+    // Every sample (interval 0).
     let spec = TriadSpec {
         bias_gm_std: DVec3::splat(sigma),
         bias_gm_tau_s: DVec3::splat(tau),
+        drift_update_interval_s: 0.0,
         ..TriadSpec::default()
     };
     let phi = (-1.0 / (rate * tau)).exp();
@@ -149,6 +156,93 @@ fn gauss_markov_has_its_variance_and_correlation() {
     // n_eff ~ n (1 - phi) / (1 + phi) = 800 independent blocks: sample std within ~15 %.
     assert!((sd / sigma - 1.0).abs() < 0.15, "gm std {sd}");
     assert!((r1 - phi).abs() < 2e-3, "lag-1 correlation {r1} vs {phi}");
+}
+
+/// Lag-`lag` autocorrelation of `x` (sample mean and variance).
+fn autocorrelation(x: &[f64], lag: usize) -> f64 {
+    let (m, sd) = mean_std(x);
+    let n = x.len() - lag;
+    x[..n].iter().zip(&x[lag..]).map(|(a, b)| (a - m) * (b - m)).sum::<f64>() / (n as f64 * sd * sd)
+}
+
+#[test]
+fn held_random_walk_grows_by_k_squared_d_per_update() {
+    // Default interval 0.1 s at 100 Hz: M = 10 samples, D = 0.1 s. Exact at the update instants:
+    // r_{j+1} = r_j + K sqrt(D) w_j, held in between.
+    let (k, rate) = (2e-3, 100.0);
+    let spec = TriadSpec { bias_rw_per_sqrt_s: DVec3::splat(k), ..TriadSpec::default() };
+    let d: f64 = 0.1;
+    // Across 3000 seeds: sample 2M - 1 has had one update (variance K^2 D), sample 2M two (2 K^2 D);
+    // with every-sample updates both would be about 2 K^2 D.
+    let (mut one, mut two) = (Vec::new(), Vec::new());
+    for seed in 0..3000 {
+        let mut t = TriadModel::new(&spec, SensorKind::Gyroscope, seed, rate).unwrap();
+        assert_eq!(t.drift_update_samples(), 10);
+        let y: Vec<f64> = (0..21).map(|_| t.measure(DVec3::ZERO).0.z).collect();
+        assert_eq!(y[9], 0.0, "the walk starts at zero and is held for M samples");
+        one.push(y[19]);
+        two.push(y[20]);
+    }
+    assert_mean(&one, 0.0, k * d.sqrt(), "one update mean");
+    assert_std(&one, k * d.sqrt(), "one update std");
+    assert_std(&two, k * (2.0 * d).sqrt(), "two updates std");
+    // Along one run: non-overlapping increments over L updates have std K sqrt(L D).
+    let mut t = TriadModel::new(&spec, SensorKind::Gyroscope, 9, rate).unwrap();
+    let y: Vec<DVec3> = (0..400_001).map(|_| t.measure(DVec3::ZERO).0).collect();
+    for l in [1, 4, 16] {
+        for axis in 0..3 {
+            let at_updates: Vec<f64> = y.iter().step_by(10 * l).map(|v| comp(*v, axis)).collect();
+            let inc: Vec<f64> = at_updates.windows(2).map(|w| w[1] - w[0]).collect();
+            let want = k * (l as f64 * d).sqrt();
+            assert_mean(&inc, 0.0, want, "held rw increment mean");
+            assert_std(&inc, want, "held rw increment std");
+        }
+    }
+}
+
+#[test]
+fn held_gauss_markov_keeps_its_variance_and_correlation_at_lags_d_and_2d() {
+    // Default interval 0.1 s at 100 Hz (M = 10), tau = 0.5 s: phi_D = exp(-D / tau) = exp(-0.2).
+    let (sigma, tau, rate, d): (f64, f64, f64, f64) = (0.3, 0.5, 100.0, 0.1);
+    let spec = TriadSpec {
+        bias_gm_std: DVec3::splat(sigma),
+        bias_gm_tau_s: DVec3::splat(tau),
+        ..TriadSpec::default()
+    };
+    let phi = (-d / tau).exp();
+    // Stationary from the start and after some updates (4000 seeds).
+    let (mut start, mut later) = (Vec::new(), Vec::new());
+    for seed in 0..4000 {
+        let mut t = TriadModel::new(&spec, SensorKind::Magnetometer, seed, rate).unwrap();
+        let y: Vec<f64> = (0..36).map(|_| t.measure(DVec3::ZERO).0.x).collect();
+        start.push(y[0]);
+        later.push(y[35]);
+    }
+    assert_std(&start, sigma, "held gm start std");
+    assert_std(&later, sigma, "held gm std after 3 updates");
+    assert_mean(&later, 0.0, sigma, "held gm mean after 3 updates");
+    // One long run (60 000 updates).
+    let mut t = TriadModel::new(&spec, SensorKind::Magnetometer, 1, rate).unwrap();
+    let g: Vec<f64> = (0..600_000).map(|_| t.measure(DVec3::ZERO).0.y).collect();
+    let at_updates: Vec<f64> = g.iter().step_by(10).copied().collect();
+    let innov: Vec<f64> = at_updates.windows(2).map(|w| w[1] - phi * w[0]).collect();
+    assert_mean(&innov, 0.0, sigma * (1.0 - phi * phi).sqrt(), "held gm innovation mean");
+    assert_std(&innov, sigma * (1.0 - phi * phi).sqrt(), "held gm innovation std");
+    let (_, sd) = mean_std(&g);
+    // n_eff ~ 60 000 (1 - phi) / (1 + phi) = 6000: the sample std is within ~5 %.
+    assert!((sd / sigma - 1.0).abs() < 0.05, "held gm std {sd}");
+    // Autocorrelation at lag D and 2D (M and 2M samples; every pair spans exactly 1 or 2 updates):
+    // phi and phi^2. Bartlett: std of the estimates ~ sqrt((1 - phi^2) / N) = 0.0023 and
+    // ~ 0.004 for N = 60 000 updates; bounds 5 of those.
+    let (r1, r2) = (autocorrelation(&g, 10), autocorrelation(&g, 20));
+    assert!((r1 - phi).abs() < 0.012, "lag-D correlation {r1} vs {phi}");
+    assert!((r2 - phi * phi).abs() < 0.02, "lag-2D correlation {r2} vs {}", phi * phi);
+    // Between updates, the hold: the mean square of one-sample steps is 2 sigma^2 (1 - phi) / M
+    // (only one step in M moves), not 2 sigma^2 (1 - exp(-dt / tau)), 9 % more. 60 000 non-zero
+    // steps: relative std of the estimate sqrt(2 / 60 000) = 0.6 %; bound 3 %.
+    let ms = g.windows(2).map(|w| (w[1] - w[0]).powi(2)).sum::<f64>() / (g.len() - 1) as f64;
+    let held = 2.0 * sigma * sigma * (1.0 - phi) / 10.0;
+    assert!((ms / held - 1.0).abs() < 0.03, "one-sample mean square step {ms} vs {held}");
 }
 
 #[test]

@@ -4,13 +4,24 @@
 mod common;
 
 use glam::DVec3;
+use pislerp_sensors::config::DEFAULT_DRIFT_UPDATE_INTERVAL_S;
 use pislerp_sensors::{
     ErrorTerm, NormalStream, ProfileSpec, SensorKind, SensorModel, Stream, TriadModel, TriadSpec,
     TrueSensors, stream_rng,
 };
 use rand::RngExt;
 
-/// A spec with every term on (values large enough to matter, small enough to stay in range).
+/// The slow-term update intervals the determinism and switch tests run at: the default (held
+/// between updates) and 0 (every sample).
+const INTERVALS_S: [f64; 2] = [DEFAULT_DRIFT_UPDATE_INTERVAL_S, 0.0];
+
+/// [`everything_on`] with the slow terms updated every `interval_s`.
+fn everything_on_at(kind: SensorKind, interval_s: f64) -> TriadSpec {
+    TriadSpec { drift_update_interval_s: interval_s, ..everything_on(kind) }
+}
+
+/// A spec with every term on (values large enough to matter, small enough to stay in range), the
+/// slow terms at the default update interval.
 fn everything_on(kind: SensorKind) -> TriadSpec {
     let u = match kind {
         SensorKind::Gyroscope => 0.01,
@@ -26,6 +37,7 @@ fn everything_on(kind: SensorKind) -> TriadSpec {
         bias_rw_per_sqrt_s: DVec3::splat(0.05 * u),
         bias_gm_std: DVec3::splat(0.2 * u),
         bias_gm_tau_s: DVec3::splat(5.0),
+        drift_update_interval_s: DEFAULT_DRIFT_UPDATE_INTERVAL_S,
         lsb: DVec3::splat(0.01 * u),
         range: DVec3::splat(1e4 * u),
         signs: pislerp_sensors::SignMode::Seeded,
@@ -43,10 +55,14 @@ fn everything_on(kind: SensorKind) -> TriadSpec {
 }
 
 fn full_spec() -> ProfileSpec {
+    full_spec_at(DEFAULT_DRIFT_UPDATE_INTERVAL_S)
+}
+
+fn full_spec_at(interval_s: f64) -> ProfileSpec {
     ProfileSpec {
-        gyroscope: everything_on(SensorKind::Gyroscope),
-        accelerometer: everything_on(SensorKind::Accelerometer),
-        magnetometer: everything_on(SensorKind::Magnetometer),
+        gyroscope: everything_on_at(SensorKind::Gyroscope, interval_s),
+        accelerometer: everything_on_at(SensorKind::Accelerometer, interval_s),
+        magnetometer: everything_on_at(SensorKind::Magnetometer, interval_s),
     }
 }
 
@@ -125,7 +141,13 @@ fn outputs(model: &mut SensorModel, n: usize, awkward: bool) -> Vec<[u64; 9]> {
 
 #[test]
 fn same_seed_same_output_different_seed_different_output() {
-    let spec = full_spec();
+    for interval_s in INTERVALS_S {
+        same_seed_same_output_at(interval_s);
+    }
+}
+
+fn same_seed_same_output_at(interval_s: f64) {
+    let spec = full_spec_at(interval_s);
     let a = outputs(&mut SensorModel::from_spec(&spec, 7, 100.0).unwrap(), 5000, true);
     let b = outputs(&mut SensorModel::from_spec(&spec, 7, 100.0).unwrap(), 5000, true);
     assert_eq!(a, b);
@@ -135,7 +157,8 @@ fn same_seed_same_output_different_seed_different_output() {
     let differing = a.iter().zip(&c).filter(|(x, y)| x != y).count();
     assert_eq!(differing, 5000);
     // Same through the TOML route.
-    let p = pislerp_sensors::builtin_profile("consumer-mems").unwrap();
+    let mut p = pislerp_sensors::builtin_profile("consumer-mems").unwrap();
+    p.drift_update_interval_s = Some(interval_s);
     let d = outputs(&mut SensorModel::new(&p, 3, 60.0).unwrap(), 2000, true);
     let e = outputs(&mut SensorModel::new(&p, 3, 60.0).unwrap(), 2000, true);
     assert_eq!(d, e);
@@ -169,15 +192,17 @@ fn toggling_one_term_leaves_the_other_draws_unchanged() {
     // stream with another term, the other term's draws would shift and the difference would not match.
     let random_terms =
         [ErrorTerm::WhiteNoise, ErrorTerm::BiasRandomWalk, ErrorTerm::GaussMarkov, ErrorTerm::TurnOnBias];
-    for kind in [SensorKind::Gyroscope, SensorKind::Accelerometer, SensorKind::Magnetometer] {
-        let base = everything_on(kind)
+    let kinds = [SensorKind::Gyroscope, SensorKind::Accelerometer, SensorKind::Magnetometer];
+    for (kind, interval_s) in kinds.into_iter().flat_map(|k| INTERVALS_S.map(|i| (k, i))) {
+        let base = everything_on_at(kind, interval_s)
             .without(ErrorTerm::Quantisation)
             .without(ErrorTerm::Saturation)
             .without(ErrorTerm::HardIron);
         let full = triad_outputs(&base, kind, 3000);
         for x in random_terms {
             let without = triad_outputs(&base.clone().without(x), kind, 3000);
-            let mut alone = TriadSpec { signs: base.signs, ..TriadSpec::default() };
+            let mut alone =
+                TriadSpec { signs: base.signs, drift_update_interval_s: interval_s, ..TriadSpec::default() };
             alone = match x {
                 ErrorTerm::WhiteNoise => TriadSpec { noise_std: base.noise_std, ..alone },
                 ErrorTerm::BiasRandomWalk => {
@@ -192,7 +217,10 @@ fn toggling_one_term_leaves_the_other_draws_unchanged() {
             let scale = full.iter().map(|v| v.abs().max_element()).fold(0.0, f64::max);
             for i in 0..full.len() {
                 let diff = full[i] - without[i] - contribution[i];
-                assert!(diff.abs().max_element() <= 1e-13 * scale, "{kind:?} {x:?} sample {i}: {diff}");
+                assert!(
+                    diff.abs().max_element() <= 1e-13 * scale,
+                    "{kind:?} {x:?} interval {interval_s} s, sample {i}: {diff}"
+                );
             }
         }
     }
@@ -201,7 +229,13 @@ fn toggling_one_term_leaves_the_other_draws_unchanged() {
 #[test]
 fn toggling_deterministic_terms_keeps_the_drifting_bias_bit_for_bit() {
     // The random-walk + Gauss-Markov state sequence must not depend on any other term.
-    let base = everything_on(SensorKind::Magnetometer);
+    for interval_s in INTERVALS_S {
+        drifting_bias_ignores_deterministic_terms_at(interval_s);
+    }
+}
+
+fn drifting_bias_ignores_deterministic_terms_at(interval_s: f64) {
+    let base = everything_on_at(SensorKind::Magnetometer, interval_s);
     let reference: Vec<[u64; 3]> = {
         let mut t = TriadModel::new(&base, SensorKind::Magnetometer, 5, 50.0).unwrap();
         (0..2000)
@@ -272,10 +306,10 @@ fn non_finite_input_does_not_poison_later_samples() {
 }
 
 /// The standard-normal draws behind one random term of one sensor, recovered from the outputs of a
-/// model with only that term on (zero input).
-fn term_draws(kind: SensorKind, term: ErrorTerm, n: usize) -> Vec<f64> {
+/// model with only that term on (zero input); the slow terms at update interval `interval_s`, read
+/// at their update instants (every `M`-th sample).
+fn term_draws(kind: SensorKind, term: ErrorTerm, n: usize, interval_s: f64) -> Vec<f64> {
     let (rate, sigma, tau) = (100.0, 0.5, 2.0);
-    let dt: f64 = 1.0 / rate;
     let spec = match term {
         ErrorTerm::WhiteNoise => TriadSpec { noise_std: DVec3::splat(sigma), ..TriadSpec::default() },
         ErrorTerm::BiasRandomWalk => {
@@ -287,8 +321,11 @@ fn term_draws(kind: SensorKind, term: ErrorTerm, n: usize) -> Vec<f64> {
             ..TriadSpec::default()
         },
     };
+    let spec = TriadSpec { drift_update_interval_s: interval_s, ..spec };
     let mut t = TriadModel::new(&spec, kind, 2718, rate).unwrap();
-    let y: Vec<f64> = (0..=n).map(|_| t.measure(DVec3::ZERO).0.x).collect();
+    let every = if term == ErrorTerm::WhiteNoise { 1 } else { t.drift_update_samples() as usize };
+    let dt = every as f64 / rate;
+    let y: Vec<f64> = (0..=n * every).map(|_| t.measure(DVec3::ZERO).0.x).step_by(every).collect();
     match term {
         ErrorTerm::WhiteNoise => y[..n].iter().map(|v| v / sigma).collect(),
         ErrorTerm::BiasRandomWalk => y.windows(2).map(|w| (w[1] - w[0]) / (sigma * dt.sqrt())).collect(),
@@ -302,11 +339,17 @@ fn term_draws(kind: SensorKind, term: ErrorTerm, n: usize) -> Vec<f64> {
 #[test]
 fn terms_and_sensors_draw_uncorrelated_sequences() {
     // A stream shared by two terms (or two sensors) would make their draws equal, correlation 1.
+    for interval_s in INTERVALS_S {
+        uncorrelated_draws_at(interval_s);
+    }
+}
+
+fn uncorrelated_draws_at(interval_s: f64) {
     let n = 50_000;
     let mut all = Vec::new();
     for kind in [SensorKind::Gyroscope, SensorKind::Accelerometer, SensorKind::Magnetometer] {
         for term in [ErrorTerm::WhiteNoise, ErrorTerm::BiasRandomWalk, ErrorTerm::GaussMarkov] {
-            all.push(((kind, term), term_draws(kind, term, n)));
+            all.push(((kind, term), term_draws(kind, term, n, interval_s)));
         }
     }
     // Checked at lags -1, 0, 1: the Gauss-Markov term spends its first draws on the initial state, so a
@@ -329,6 +372,155 @@ fn terms_and_sensors_draw_uncorrelated_sequences() {
                 let r = cov / (sa * sb);
                 assert!(r.abs() < bound, "{:?} and {:?} correlate at lag {lag}: {r}", all[i].0, all[j].0);
             }
+        }
+    }
+}
+
+/// The bench's every-term profile (a copy of `EVERY_TERM` in
+/// `benches/benches/common/sensors_profile.rs` as of commit f437f3a; the pins below belong to this
+/// text, not to the bench file, so editing the bench does not move them).
+const EVERY_TERM: &str = r#"
+[gyroscope]
+scale_factor_percent = [1.0, -0.5, 0.8]
+misalignment_deg = [0.5, -0.3, 0.2]
+bias_deg_s = 0.1
+noise_density_deg_s_sqrt_hz = 0.015
+turn_on_bias_std_deg_s = 1.0
+bias_rw_deg_s_sqrt_s = 1e-4
+bias_gm_std_deg_s = 0.005
+bias_gm_tau_s = 100.0
+lsb_deg_s = 0.0305
+range_deg_s = 1000.0
+signs = "seeded"
+[accelerometer]
+scale_factor_percent = 0.5
+misalignment_deg = 1.0
+bias_m_s2 = 0.05
+noise_density_m_s2_sqrt_hz = 2.2555e-3
+turn_on_bias_std_m_s2 = 0.08
+bias_rw_m_s2_sqrt_s = 1e-4
+bias_gm_std_m_s2 = 4.9e-3
+bias_gm_tau_s = 100.0
+lsb_m_s2 = 2.394e-3
+range_m_s2 = 78.4532
+signs = "seeded"
+[magnetometer]
+scale_factor_percent = 1.0
+misalignment_deg = 1.0
+bias_nt = 125.0
+noise_std_nt = 300.0
+turn_on_bias_std_nt = 500.0
+bias_rw_nt_sqrt_s = 1.0
+bias_gm_std_nt = 50.0
+bias_gm_tau_s = 30.0
+lsb_nt = 150.0
+range_nt = 4.9e6
+hard_iron_nt = [800.0, -400.0, 250.0]
+soft_iron_matrix = [[1.02, 0.01, -0.02], [0.01, 0.97, 0.015], [-0.02, 0.015, 1.01]]
+signs = "seeded"
+"#;
+
+/// FNV-1a over the output bits of `n` samples of a varying truth.
+fn output_hash(model: &mut SensorModel, n: usize) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for i in 0..n {
+        let t = i as f64 * 1e-3;
+        let truth = TrueSensors {
+            gyr_rad_s: DVec3::new(t.sin(), (2.0 * t).cos(), 0.1),
+            acc_m_s2: DVec3::new(0.1 * t.cos(), 0.2, -9.8),
+            mag_nt: DVec3::new(18_000.0 * t.cos(), -6_000.0, -12_000.0 * t.sin()),
+        };
+        let m = model.measure(&truth);
+        for x in [m.gyr_rad_s, m.acc_m_s2, m.mag_nt].iter().flat_map(|v| v.to_array()) {
+            h = (h ^ x.to_bits()).wrapping_mul(0x0000_0100_0000_01b3);
+        }
+    }
+    h
+}
+
+#[test]
+fn interval_zero_is_the_sample_by_sample_model_bit_for_bit() {
+    // Hashes of 20 000 samples taken with the crate before the slow terms could be held (commit
+    // f437f3a, where they were updated every sample): interval 0 must reproduce them exactly.
+    let pins: [(&str, u64, f64, u64); 12] = [
+        ("every", 1, 60.0, 0x4334_c71a_52e6_67a4),
+        ("every", 1, 100.0, 0xd815_39e4_fac0_e635),
+        ("every", 42, 60.0, 0x5070_4146_0cd2_0120),
+        ("every", 42, 100.0, 0x4fd7_a8b1_209d_ea3b),
+        ("every", 2013, 60.0, 0xbb4a_2837_adb2_e394),
+        ("every", 2013, 100.0, 0x22ce_923b_90ff_3e8a),
+        ("consumer-mems", 1, 60.0, 0xc318_0506_49dd_ce49),
+        ("consumer-mems", 1, 100.0, 0x0ca8_b638_1fb4_64b7),
+        ("consumer-mems", 42, 60.0, 0x4475_14ae_2070_47fe),
+        ("consumer-mems", 42, 100.0, 0xbd6b_b66d_b573_918e),
+        ("consumer-mems", 2013, 60.0, 0xc3b8_a4a3_b3cd_c610),
+        ("consumer-mems", 2013, 100.0, 0xc493_c984_ee8c_6be3),
+    ];
+    for (name, seed, rate, want) in pins {
+        let mut p = if name == "every" {
+            common::profile(EVERY_TERM)
+        } else {
+            pislerp_sensors::builtin_profile(name).unwrap()
+        };
+        p.drift_update_interval_s = Some(0.0);
+        let got = output_hash(&mut SensorModel::new(&p, seed, rate).unwrap(), 20_000);
+        assert_eq!(got, want, "{name} seed {seed} at {rate} Hz: {got:#018x}");
+        // The default interval holds the slow terms, so the output differs.
+        p.drift_update_interval_s = None;
+        assert_ne!(output_hash(&mut SensorModel::new(&p, seed, rate).unwrap(), 20_000), want);
+    }
+}
+
+#[test]
+fn the_interval_changes_nothing_without_slow_terms() {
+    // paper-table1 (the paper experiment and `configs/stationary-table1.toml`) has neither a random
+    // walk nor a Gauss-Markov term: any interval gives the same output bit for bit.
+    let base = pislerp_sensors::builtin_profile("paper-table1").unwrap();
+    let reference = output_hash(&mut SensorModel::new(&base, 2013, 60.0).unwrap(), 20_000);
+    for interval_s in [0.0, DEFAULT_DRIFT_UPDATE_INTERVAL_S, 0.05, 7.0, 1e300] {
+        let p = pislerp_sensors::SensorProfile { drift_update_interval_s: Some(interval_s), ..base.clone() };
+        assert_eq!(output_hash(&mut SensorModel::new(&p, 2013, 60.0).unwrap(), 20_000), reference);
+    }
+}
+
+#[test]
+fn an_interval_below_one_and_a_half_samples_is_every_sample() {
+    // M = max(1, round(interval * rate)): at 100 Hz, 0.004 s (0.4 samples) and 0.0149 s (1.49
+    // samples) are every sample, exactly as 0; 0.0151 s (1.51) is every 2 samples, 0.1 s every 10.
+    let rate = 100.0;
+    let reference = {
+        let p = full_spec_at(0.0);
+        outputs(&mut SensorModel::from_spec(&p, 5, rate).unwrap(), 3000, true)
+    };
+    for (interval_s, every) in [(0.0, 1), (0.004, 1), (0.0149, 1), (0.0151, 2), (0.1, 10), (1e300, u64::MAX)]
+    {
+        let spec = full_spec_at(interval_s);
+        let mut model = SensorModel::from_spec(&spec, 5, rate).unwrap();
+        for kind in [SensorKind::Gyroscope, SensorKind::Accelerometer, SensorKind::Magnetometer] {
+            assert_eq!(model.triad(kind).drift_update_samples(), every, "{interval_s} s");
+        }
+        let got = outputs(&mut model, 3000, true);
+        assert_eq!(got == reference, every == 1, "{interval_s} s");
+    }
+}
+
+#[test]
+fn held_slow_terms_change_only_at_update_instants() {
+    // Default interval at 60 Hz: M = 6. The drifting bias is constant over each run of 6 samples,
+    // changes at every multiple of 6 (on every axis, almost surely) and nowhere else.
+    let mut t =
+        TriadModel::new(&everything_on(SensorKind::Gyroscope), SensorKind::Gyroscope, 9, 60.0).unwrap();
+    assert_eq!(t.drift_update_samples(), 6);
+    let mut bias = Vec::new();
+    for _ in 0..600 {
+        bias.push(t.drifting_bias());
+        t.measure(DVec3::ZERO);
+    }
+    for k in 1..bias.len() {
+        if k % 6 == 0 {
+            assert!(bias[k].cmpne(bias[k - 1]).all(), "no update at sample {k}");
+        } else {
+            assert_eq!(bits(bias[k]), bits(bias[k - 1]), "changed between updates at sample {k}");
         }
     }
 }
