@@ -1,4 +1,6 @@
-//! pislerp-sensors: one full 9-axis sample with every error term on (target < 60 ns).
+//! pislerp-sensors: one full 9-axis sample with every error term on (target < 60 ns), the slow bias
+//! terms (random walk, Gauss-Markov) at the default update interval (0.1 s) and, as a second row,
+//! at interval 0 (every sample, the model before the interval existed).
 //!
 //! `cargo bench -p pislerp-benches --bench sensors`
 
@@ -23,6 +25,16 @@ fn bench_sensors(c: &mut Criterion) {
         b.iter(|| {
             i = (i + 1) & 1023;
             black_box(model.measure(black_box(&inputs[i])))
+        })
+    });
+    // The same with the slow terms updated every sample (`drift_update_interval_s = 0`).
+    let mut every_sample = profile.clone();
+    every_sample.drift_update_interval_s = Some(0.0);
+    let mut m0 = SensorModel::new(&every_sample, 42, 100.0).expect("interval-0 model");
+    group.bench_function("measure_9axis_every_term_interval_0", |b| {
+        b.iter(|| {
+            i = (i + 1) & 1023;
+            black_box(m0.measure(black_box(&inputs[i])))
         })
     });
     // Breakdown: the same profile with some terms removed (their lines dropped from the TOML).

@@ -7,7 +7,9 @@
 //! Beyond the paper, each switchable on its own: turn-on bias drawn per run, bias random walk (rate
 //! random walk), bias instability as a first-order Gauss-Markov process, quantisation, saturation,
 //! and the magnetometer's hard- and soft-iron distortion ([`triad`] gives the order and the exact
-//! discretisations). With every term off the output equals the input bit for bit.
+//! discretisations). With every term off the output equals the input bit for bit. The two slow
+//! bias terms are propagated every `drift_update_interval_s` (default 0.1 s, exact for the
+//! interval, held in between; 0 = every sample) to save draws.
 //!
 //! Determinism: a seed and a configuration give bit-identical output on every run and machine; each
 //! (sensor, term) pair draws from its own ChaCha8 stream ([`streams`]), so switching one term leaves
@@ -53,7 +55,10 @@ mod ziggurat_tables;
 pub use allan::{
     AllanPoint, allan_deviation_curve, gauss_markov_allan_deviation, overlapping_allan_deviation,
 };
-pub use config::{AccelerometerConfig, GyroscopeConfig, MagnetometerConfig, SensorProfile, SignMode};
+pub use config::{
+    AccelerometerConfig, DEFAULT_DRIFT_UPDATE_INTERVAL_S, GyroscopeConfig, MagnetometerConfig, SensorProfile,
+    SignMode,
+};
 pub use error::ConfigError;
 pub use model::{ErrorTerm, MeasuredSensors, Saturation, SaturationCounts, SensorModel, TrueSensors};
 pub use per_axis::PerAxis;

@@ -28,6 +28,35 @@
 //!   `dg/dt = -g / tau + w`, so the variance stays `sigma_gm^2` at any rate). Its Allan deviation
 //!   peaks at `tau_A ~ 1.89 tau` with value `~ 0.62 sigma_gm` (see [`crate::allan`]).
 //!
+//! **Update interval of the slow terms** (`drift_update_interval_s`, default 0.1 s; see
+//! [`crate::config::SensorProfile::drift_update_interval_s`]). The two bias processes are slow
+//! (correlation times of tens of seconds and more, random-walk steps five orders of magnitude
+//! below the white noise), but drawing their 6 normals per triad and sample was two thirds of a
+//! full sample's draws. They are therefore propagated every `M = max(1, round(interval * rate))`
+//! samples (nearest whole sample, halves away from zero; below 1.5 samples, including 0, `M = 1`)
+//! with the exact discretisation for `D = M dt`, and held (zero-order hold) in between: sample
+//! `k` uses `r_j`, `g_j` with `j = floor(k / M)`, where
+//!
+//! - `r_{j+1} = r_j + K sqrt(D) w_j` (exact at the update instants: the increment of a Wiener
+//!   process over `D`);
+//! - `g_{j+1} = phi_D g_j + sigma_gm sqrt(1 - phi_D^2) w_j`, `phi_D = exp(-D / tau)` (exact at the
+//!   update instants: stationary variance `sigma_gm^2`, autocorrelation `phi_D^n` at lag `n D`).
+//!
+//! One update takes 3 draws per term from the term's own stream (the Gauss-Markov's first 3 still
+//! start it stationary), so the streams stay independent. With `M = 1` the code path and every
+//! value are those of the sample-by-sample model above, bit for bit (pinned by a test). With
+//! `M > 1` a sample adds the held sum `r_j + g_j` in one addition, `y = ((A v + c) + (r_j + g_j)) +
+//! sigma n_k`. What the hold changes, averaged over the update phase (as the overlapping Allan
+//! deviation averages): nothing in the random walk's second moments (a lag `l` spans `l / M`
+//! updates on average, `E[(r_{k+l} - r_k)^2] = K^2 l dt` as before, so its Allan deviation is
+//! unchanged at every tau); the Gauss-Markov's correlation becomes the straight-line
+//! interpolation of `exp(-l dt / tau)` between multiples of `M`, which lowers its Allan deviation
+//! at `tau < D` by about `(D - dt) / (4 tau)` (relative; 2e-4 for a 100 s correlation time) and
+//! leaves it unchanged at multiples of `D`. Sample by sample the bias moves in steps of
+//! `K sqrt(D)` every `M` samples instead of `K sqrt(dt)` every sample, and its spectrum above
+//! `1 / (2 D)` differs (the hold's images); there the white noise is larger by orders of magnitude
+//! for every built-in profile (numbers in the crate README, from `tools/held_drift_allan.py`).
+//!
 //! **Drawing ahead.** The random terms are computed [`BLOCK_SAMPLES`] (64) samples at a time (64
 //! measured a little faster than 32 or 128): first every term's stream reads its ChaCha8 words
 //! ahead, back to back ([`NormalStream::top_up`]), then each fills its term's block with standard
@@ -38,6 +67,8 @@
 //! recursions are evaluated in the same order; the draws are one fixed sequence per stream), so the
 //! block length is invisible in the output; the drifting bias ([`TriadModel::drifting_bias`]) reads
 //! the block too. Per sample: `y = ((A v + c) + r_k) + g_k) + sigma n_k`, then quantise, saturate.
+//! With `M > 1` only the white noise is drawn ahead; the held slow terms are updated in
+//! [`TriadModel::measure`] after every `M`-th sample (a counter, and one call per update).
 //!
 //! **Switches.** Every term whose parameters are all zero (or, for S and the range, identity and
 //! infinite) is skipped entirely, not computed with zeros: with every term off the output is the
