@@ -67,8 +67,9 @@
 //! recursions are evaluated in the same order; the draws are one fixed sequence per stream), so the
 //! block length is invisible in the output; the drifting bias ([`TriadModel::drifting_bias`]) reads
 //! the block too. Per sample: `y = ((A v + c) + r_k) + g_k) + sigma n_k`, then quantise, saturate.
-//! With `M > 1` only the white noise is drawn ahead; the held slow terms are updated in
-//! [`TriadModel::measure`] after every `M`-th sample (a counter, and one call per update).
+//! With `M > 1` the white noise is drawn ahead in the same way, and the block's few updates of
+//! the held slow terms are computed with it (their draws in one `fill` per term); a sample counts
+//! down to the next update and then takes the next held value.
 //!
 //! **Switches.** Every term whose parameters are all zero (or, for S and the range, identity and
 //! infinite) is skipped entirely, not computed with zeros: with every term off the output is the
@@ -158,7 +159,15 @@ pub struct TriadModel {
     drift_left: u64,
     /// When `M > 1` and a slow term is on: the held `r + g` that samples add (`None` otherwise).
     held_drift: Option<DVec3>,
+    /// When `M > 1`: the held sums after each update that falls in the current block, in order
+    /// (at most [`MAX_UPDATES_PER_BLOCK`]), computed when the block is drawn.
+    held_next: [DVec3; MAX_UPDATES_PER_BLOCK],
+    /// Index in `held_next` of the next update.
+    held_at: usize,
 }
+
+/// Updates of the held slow terms in one block when `M >= 2`: at most `BLOCK_SAMPLES / 2`.
+const MAX_UPDATES_PER_BLOCK: usize = BLOCK_SAMPLES / 2;
 
 /// The held sum of the slow terms that are on (`None` when neither is).
 fn held_sum(r: Option<DVec3>, g: Option<DVec3>) -> Option<DVec3> {
@@ -343,6 +352,8 @@ impl TriadModel {
             drift_every,
             drift_left: drift_every,
             held_drift,
+            held_next: [DVec3::ZERO; MAX_UPDATES_PER_BLOCK],
+            held_at: 0,
         })
     }
 
@@ -457,9 +468,14 @@ impl TriadModel {
         }
     }
 
-    /// [`TriadModel::draw_block`] when the slow terms update every `M > 1` samples: only the
-    /// white noise is drawn ahead (the random walk and the Gauss-Markov are held, see
-    /// [`TriadModel::update_held_drift`]).
+    /// [`TriadModel::draw_block`] when the slow terms update every `M > 1` samples: the white
+    /// noise drawn ahead as there, and the updates of the held slow terms that fall in the block
+    /// (after every `M`-th sample; at most [`MAX_UPDATES_PER_BLOCK`]) computed in one go: each
+    /// term's draws for them in one [`NormalStream::fill`] (3 per update, into the term's block,
+    /// which is unused when `M > 1`), then `r += K sqrt(M dt) w`, `g = phi_M g + sigma sqrt(1 -
+    /// phi_M^2) w` (the recursions of the module docs with `dt` replaced by `M dt`) update by
+    /// update, and the held sum `r + g` after each into `held_next`, which
+    /// [`TriadModel::measure`] takes at the update instants.
     #[inline(never)]
     fn draw_block_held(&mut self) {
         self.next_in_block = 0;
@@ -472,28 +488,40 @@ impl TriadModel {
                 }
             }
         }
-    }
-
-    /// One update of the held slow terms, after every `M`-th sample (`M > 1`): three draws from
-    /// each term's own stream, `r += K sqrt(M dt) w`, `g = phi_M g + sigma sqrt(1 - phi_M^2) w`
-    /// (the recursions of the module docs with `dt` replaced by `M dt`), then the held sum
-    /// `r + g` that the next `M` samples add.
-    #[inline(never)]
-    fn update_held_drift(&mut self) {
-        self.drift_left = self.drift_every;
-        let r = self.random_walk.as_mut().map(|rw| {
-            let r = DVec3::from_array(rw.state) + DVec3::from_array(rw.step_std) * rw.draws.next3();
-            rw.state = r.to_array();
-            r
-        });
-        let g = self.gauss_markov.as_mut().map(|gm| {
-            let w = gm.draws.next3();
-            let g =
-                DVec3::from_array(gm.phi) * DVec3::from_array(gm.state) + DVec3::from_array(gm.drive_std) * w;
-            gm.state = g.to_array();
-            g
-        });
-        self.held_drift = held_sum(r, g);
+        self.held_at = 0;
+        // Updates after samples left - 1, left - 1 + M, ... of this block (`1 <= left <= M`).
+        let left = self.drift_left;
+        let updates = if left > BLOCK_SAMPLES as u64 {
+            0
+        } else {
+            // At most 1 + 62 / 2 = 32 for M >= 2.
+            (1 + (BLOCK_SAMPLES as u64 - left) / self.drift_every).min(MAX_UPDATES_PER_BLOCK as u64) as usize
+        };
+        if updates == 0 || self.held_drift.is_none() {
+            return;
+        }
+        if let Some(rw) = &mut self.random_walk {
+            rw.draws.fill(&mut rw.block[..3 * updates]);
+        }
+        if let Some(gm) = &mut self.gauss_markov {
+            gm.draws.fill(&mut gm.block[..3 * updates]);
+        }
+        for (u, next) in self.held_next[..updates].iter_mut().enumerate() {
+            let r = self.random_walk.as_mut().map(|rw| {
+                let w = DVec3::from_slice(&rw.block[3 * u..3 * u + 3]);
+                let r = DVec3::from_array(rw.state) + DVec3::from_array(rw.step_std) * w;
+                rw.state = r.to_array();
+                r
+            });
+            let g = self.gauss_markov.as_mut().map(|gm| {
+                let w = DVec3::from_slice(&gm.block[3 * u..3 * u + 3]);
+                let g = DVec3::from_array(gm.phi) * DVec3::from_array(gm.state)
+                    + DVec3::from_array(gm.drive_std) * w;
+                gm.state = g.to_array();
+                g
+            });
+            *next = held_sum(r, g).unwrap_or(DVec3::ZERO);
+        }
     }
 
     /// How many samples each axis has been clamped at its range so far.
@@ -525,7 +553,12 @@ impl TriadModel {
             y += d;
             self.drift_left -= 1;
             if self.drift_left == 0 {
-                self.update_held_drift();
+                // The update after this sample, computed with the block.
+                self.drift_left = self.drift_every;
+                if let Some(next) = self.held_next.get(self.held_at) {
+                    self.held_drift = Some(*next);
+                }
+                self.held_at += 1;
             }
         } else {
             // Every sample (M = 1), or no slow term on (then both are `None`).

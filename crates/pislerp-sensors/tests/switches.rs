@@ -524,3 +524,37 @@ fn held_slow_terms_change_only_at_update_instants() {
         }
     }
 }
+
+#[test]
+fn held_output_is_stable() {
+    // Pins the held path (intervals 0.1 s = default, 0.02, 0.55 and 3 s at 60, 100 and 333 Hz: M =
+    // 6, 10, 33; 1, 2, 7; 33, 55, 183; 180, 300, 999) so that speed work on it keeps every value:
+    // hashes of 50 000 samples of the bench profile and the magnetometer's drifting bias.
+    let pins: [(&str, [u64; 3]); 4] = [
+        ("0.1", [0x0457_ec79_1ec6_b12f, 0x0326_c6a8_2a9e_7bae, 0x615e_4c8e_d2f4_ff27]),
+        ("0.02", [0x3911_bbfd_2c79_4873, 0xaeb4_5e90_e388_0052, 0xfcb4_7599_9ae4_0cde]),
+        ("0.55", [0xd9fe_6c95_b081_04d1, 0x06af_1226_f5e0_8378, 0x322a_858b_0a43_cb43]),
+        ("3", [0x77de_092f_08d2_167b, 0xdc6c_52ff_3500_9245, 0x6587_d478_0db5_9837]),
+    ];
+    for (interval, want) in pins {
+        let prof = common::profile(&format!("drift_update_interval_s = {interval}\n{EVERY_TERM}"));
+        for (rate, want) in [60.0, 100.0, 333.0].into_iter().zip(want) {
+            let mut m = SensorModel::new(&prof, 7, rate).unwrap();
+            let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+            for i in 0..50_000 {
+                let t = i as f64 * 1e-3;
+                let truth = TrueSensors {
+                    gyr_rad_s: DVec3::new(t.sin(), 0.1, 0.0),
+                    acc_m_s2: DVec3::new(0.0, 0.1, -9.8),
+                    mag_nt: DVec3::new(18e3, -6e3 * t.cos(), -1.2e4),
+                };
+                let o = m.measure(&truth);
+                let drift = m.triad(SensorKind::Magnetometer).drifting_bias();
+                for x in [o.gyr_rad_s, o.acc_m_s2, o.mag_nt, drift].iter().flat_map(|v| v.to_array()) {
+                    h = (h ^ x.to_bits()).wrapping_mul(0x0000_0100_0000_01b3);
+                }
+            }
+            assert_eq!(h, want, "interval {interval} s at {rate} Hz: {h:#018x}");
+        }
+    }
+}
