@@ -104,7 +104,7 @@ fn at(block: &Block, k: usize) -> DVec3 {
     DVec3::new(block[3 * k], block[3 * k + 1], block[3 * k + 2])
 }
 
-/// White noise: `std * w_k`, drawn ahead.
+/// White noise: the standard normals `w_k` drawn ahead; a sample adds `std * w_k`.
 #[derive(Clone, Debug)]
 struct WhiteNoise {
     draws: NormalStream,
@@ -459,13 +459,6 @@ impl TriadModel {
             }
             (None, None) => {}
         }
-        if let Some(white) = &mut self.white {
-            for nk in white.block.chunks_exact_mut(3) {
-                for (n, s) in nk.iter_mut().zip(white.std) {
-                    *n *= s;
-                }
-            }
-        }
     }
 
     /// [`TriadModel::draw_block`] when the slow terms update every `M > 1` samples: the white
@@ -482,11 +475,6 @@ impl TriadModel {
         if let Some(white) = &mut self.white {
             white.draws.top_up();
             white.draws.fill(&mut white.block);
-            for nk in white.block.chunks_exact_mut(3) {
-                for (n, s) in nk.iter_mut().zip(white.std) {
-                    *n *= s;
-                }
-            }
         }
         self.held_at = 0;
         // Updates after samples left - 1, left - 1 + M, ... of this block (`1 <= left <= M`).
@@ -570,7 +558,8 @@ impl TriadModel {
             }
         }
         if let Some(w) = &self.white {
-            y += at(&w.block, k);
+            // sigma n_k: the same product as scaling the block ahead, bit for bit.
+            y += DVec3::from_array(w.std) * at(&w.block, k);
         }
         if let Some(q) = &self.quantiser {
             let mut a = y.to_array();
