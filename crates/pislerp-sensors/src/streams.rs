@@ -53,9 +53,11 @@ pub enum Stream {
     TurnOnBias = 1,
     /// White measurement noise (3 normal draws per sample).
     WhiteNoise = 2,
-    /// Bias random walk increments (3 normal draws per sample).
+    /// Bias random walk increments (3 normal draws per update: every sample, or every
+    /// `drift_update_interval_s`).
     BiasRandomWalk = 3,
-    /// Gauss-Markov bias: 3 draws for the initial (stationary) state, then 3 per sample.
+    /// Gauss-Markov bias: 3 draws for the initial (stationary) state, then 3 per update (as the
+    /// random walk).
     GaussMarkov = 4,
 }
 
