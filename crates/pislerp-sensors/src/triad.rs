@@ -30,7 +30,7 @@
 //!
 //! **Update interval of the slow terms** (`drift_update_interval_s`, default 0.1 s; see
 //! [`crate::config::SensorProfile::drift_update_interval_s`]). The two bias processes are slow
-//! (correlation times of tens of seconds and more, random-walk steps five orders of magnitude
+//! (correlation times of tens of seconds and more, random-walk steps four orders of magnitude
 //! below the white noise), but drawing their 6 normals per triad and sample was two thirds of a
 //! full sample's draws. They are therefore propagated every `M = max(1, round(interval * rate))`
 //! samples (nearest whole sample, halves away from zero; below 1.5 samples, including 0, `M = 1`)
