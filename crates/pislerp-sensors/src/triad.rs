@@ -28,6 +28,35 @@
 //!   `dg/dt = -g / tau + w`, so the variance stays `sigma_gm^2` at any rate). Its Allan deviation
 //!   peaks at `tau_A ~ 1.89 tau` with value `~ 0.62 sigma_gm` (see [`crate::allan`]).
 //!
+//! **Update interval of the slow terms** (`drift_update_interval_s`, default 0.1 s; see
+//! [`crate::config::SensorProfile::drift_update_interval_s`]). The two bias processes are slow
+//! (correlation times of tens of seconds and more, random-walk steps four orders of magnitude
+//! below the white noise), but drawing their 6 normals per triad and sample was two thirds of a
+//! full sample's draws. They are therefore propagated every `M = max(1, round(interval * rate))`
+//! samples (nearest whole sample, halves away from zero; below 1.5 samples, including 0, `M = 1`)
+//! with the exact discretisation for `D = M dt`, and held (zero-order hold) in between: sample
+//! `k` uses `r_j`, `g_j` with `j = floor(k / M)`, where
+//!
+//! - `r_{j+1} = r_j + K sqrt(D) w_j` (exact at the update instants: the increment of a Wiener
+//!   process over `D`);
+//! - `g_{j+1} = phi_D g_j + sigma_gm sqrt(1 - phi_D^2) w_j`, `phi_D = exp(-D / tau)` (exact at the
+//!   update instants: stationary variance `sigma_gm^2`, autocorrelation `phi_D^n` at lag `n D`).
+//!
+//! One update takes 3 draws per term from the term's own stream (the Gauss-Markov's first 3 still
+//! start it stationary), so the streams stay independent. With `M = 1` the code path and every
+//! value are those of the sample-by-sample model above, bit for bit (pinned by a test). With
+//! `M > 1` a sample adds the held sum `r_j + g_j` in one addition, `y = ((A v + c) + (r_j + g_j)) +
+//! sigma n_k`. What the hold changes, averaged over the update phase (as the overlapping Allan
+//! deviation averages): nothing in the random walk's second moments (a lag `l` spans `l / M`
+//! updates on average, `E[(r_{k+l} - r_k)^2] = K^2 l dt` as before, so its Allan deviation is
+//! unchanged at every tau); the Gauss-Markov's correlation becomes the straight-line
+//! interpolation of `exp(-l dt / tau)` between multiples of `M`, which lowers its Allan deviation
+//! at `tau < D` by about `(D - dt) / (4 tau)` (relative; 2e-4 for a 100 s correlation time) and
+//! leaves it unchanged at multiples of `D`. Sample by sample the bias moves in steps of
+//! `K sqrt(D)` every `M` samples instead of `K sqrt(dt)` every sample, and its spectrum above
+//! `1 / (2 D)` differs (the hold's images); there the white noise is larger by orders of magnitude
+//! for every built-in profile (numbers in the crate README, from `tools/held_drift_allan.py`).
+//!
 //! **Drawing ahead.** The random terms are computed [`BLOCK_SAMPLES`] (64) samples at a time (64
 //! measured a little faster than 32 or 128): first every term's stream reads its ChaCha8 words
 //! ahead, back to back ([`NormalStream::top_up`]), then each fills its term's block with standard
@@ -38,6 +67,9 @@
 //! recursions are evaluated in the same order; the draws are one fixed sequence per stream), so the
 //! block length is invisible in the output; the drifting bias ([`TriadModel::drifting_bias`]) reads
 //! the block too. Per sample: `y = ((A v + c) + r_k) + g_k) + sigma n_k`, then quantise, saturate.
+//! With `M > 1` the white noise is drawn ahead in the same way, and the block's few updates of
+//! the held slow terms are computed with it (their draws in one `fill` per term); a sample counts
+//! down to the next update and then takes the next held value.
 //!
 //! **Switches.** Every term whose parameters are all zero (or, for S and the range, identity and
 //! infinite) is skipped entirely, not computed with zeros: with every term off the output is the
@@ -72,7 +104,7 @@ fn at(block: &Block, k: usize) -> DVec3 {
     DVec3::new(block[3 * k], block[3 * k + 1], block[3 * k + 2])
 }
 
-/// White noise: `std * w_k`, drawn ahead.
+/// White noise: the standard normals `w_k` drawn ahead; a sample adds `std * w_k`.
 #[derive(Clone, Debug)]
 struct WhiteNoise {
     draws: NormalStream,
@@ -120,6 +152,37 @@ pub struct TriadModel {
     saturated_samples: [u64; 3],
     /// Index of the next sample in the drawn-ahead blocks; `BLOCK_SAMPLES` = draw the next block.
     next_in_block: usize,
+    /// Samples per update of the random walk and Gauss-Markov (`M >= 1`; 1 = every sample).
+    drift_every: u64,
+    /// Samples, from the next one on, that still use the current random-walk and Gauss-Markov
+    /// states before the next update (`1..=M`; only counted when `M > 1`).
+    drift_left: u64,
+    /// When `M > 1` and a slow term is on: the held `r + g` that samples add (`None` otherwise).
+    held_drift: Option<DVec3>,
+    /// When `M > 1`: the held sums after each update that falls in the current block, in order
+    /// (at most [`MAX_UPDATES_PER_BLOCK`]), computed when the block is drawn.
+    held_next: [DVec3; MAX_UPDATES_PER_BLOCK],
+    /// Index in `held_next` of the next update.
+    held_at: usize,
+}
+
+/// Updates of the held slow terms in one block when `M >= 2`: at most `BLOCK_SAMPLES / 2`.
+const MAX_UPDATES_PER_BLOCK: usize = BLOCK_SAMPLES / 2;
+
+/// The held sum of the slow terms that are on (`None` when neither is).
+fn held_sum(r: Option<DVec3>, g: Option<DVec3>) -> Option<DVec3> {
+    match (r, g) {
+        (Some(r), Some(g)) => Some(r + g),
+        (r, g) => r.or(g),
+    }
+}
+
+/// Samples per update of the slow bias terms for an interval of `interval_s` at `sample_rate_hz`:
+/// `max(1, round(interval_s * sample_rate_hz))` (nearest, halves away from zero; below 1.5 samples,
+/// including 0, = every sample; saturates at `u64::MAX` = one update in practice never).
+pub fn drift_update_samples(interval_s: f64, sample_rate_hz: f64) -> u64 {
+    // `as` saturates (and maps NaN to 0, which the checks upstream exclude).
+    ((interval_s * sample_rate_hz).round() as u64).max(1)
 }
 
 /// `f64::round_ties_even`, bit for bit, branch-free and without a call into the C library.
@@ -200,6 +263,9 @@ impl TriadModel {
         }
         spec.check(kind)?;
         let dt = 1.0 / sample_rate_hz;
+        // The slow terms' step: M samples (M = 1: `1.0 * dt` is `dt` exactly, today's model bit for bit).
+        let drift_every = drift_update_samples(spec.drift_update_interval_s, sample_rate_hz);
+        let drift_dt = drift_every as f64 * dt;
 
         // Signs of the constant errors: bits 0-2 bias, 3-5 scale factor, 6-8 misalignment.
         let bits = match spec.signs {
@@ -241,13 +307,13 @@ impl TriadModel {
         });
         let random_walk = (spec.bias_rw_per_sqrt_s != DVec3::ZERO).then(|| RandomWalk {
             draws: NormalStream::new(seed, kind, Stream::BiasRandomWalk),
-            step_std: (spec.bias_rw_per_sqrt_s * dt.sqrt()).to_array(),
+            step_std: (spec.bias_rw_per_sqrt_s * drift_dt.sqrt()).to_array(),
             state: [0.0; 3],
             block: [0.0; 3 * BLOCK_SAMPLES],
         });
         let gauss_markov = (spec.bias_gm_std != DVec3::ZERO).then(|| {
             let mut draws = NormalStream::new(seed, kind, Stream::GaussMarkov);
-            let phi = DVec3::from_array(spec.bias_gm_tau_s.to_array().map(|tau| libm::exp(-dt / tau)));
+            let phi = DVec3::from_array(spec.bias_gm_tau_s.to_array().map(|tau| libm::exp(-drift_dt / tau)));
             // Axes with std 0 get phi from the placeholder tau; their drive and state are 0.
             let drive_std = spec.bias_gm_std * (DVec3::ONE - phi * phi).map(f64::sqrt);
             let state = spec.bias_gm_std * draws.next3();
@@ -259,6 +325,14 @@ impl TriadModel {
                 block: [0.0; 3 * BLOCK_SAMPLES],
             }
         });
+        let held_drift = if drift_every > 1 {
+            held_sum(
+                random_walk.as_ref().map(|rw| DVec3::from_array(rw.state)),
+                gauss_markov.as_ref().map(|gm| DVec3::from_array(gm.state)),
+            )
+        } else {
+            None
+        };
         let quantiser = (spec.lsb != DVec3::ZERO).then(|| Quantiser {
             lsb: spec.lsb.to_array(),
             inv_lsb: spec.lsb.to_array().map(|l| if l > 0.0 { 1.0 / l } else { f64::INFINITY }),
@@ -275,12 +349,23 @@ impl TriadModel {
             range,
             saturated_samples: [0; 3],
             next_in_block: BLOCK_SAMPLES,
+            drift_every,
+            drift_left: drift_every,
+            held_drift,
+            held_next: [DVec3::ZERO; MAX_UPDATES_PER_BLOCK],
+            held_at: 0,
         })
     }
 
     /// Which sensor this is.
     pub fn kind(&self) -> SensorKind {
         self.kind
+    }
+
+    /// Samples per update of the random walk and the Gauss-Markov bias (1 = every sample); see
+    /// [`drift_update_samples`].
+    pub fn drift_update_samples(&self) -> u64 {
+        self.drift_every
     }
 
     /// The constant affine part `(A, c)` of the model after the seeded signs and turn-on bias:
@@ -292,6 +377,9 @@ impl TriadModel {
 
     /// The current time-varying bias (random walk + Gauss-Markov), U; the value the next sample uses.
     pub fn drifting_bias(&self) -> DVec3 {
+        if self.drift_every > 1 {
+            return self.held_drift.unwrap_or(DVec3::ZERO);
+        }
         let k = self.next_in_block;
         let current = |block: &Block, after: [f64; 3]| {
             if k < BLOCK_SAMPLES { at(block, k) } else { DVec3::from_array(after) }
@@ -308,6 +396,10 @@ impl TriadModel {
     /// stay in registers.
     #[inline(never)]
     fn draw_block(&mut self) {
+        if self.drift_every > 1 {
+            self.draw_block_held();
+            return;
+        }
         self.next_in_block = 0;
         // Every stream's ChaCha8 reads first, back to back, then the normals straight into the blocks.
         if let Some(rw) = &mut self.random_walk {
@@ -367,12 +459,56 @@ impl TriadModel {
             }
             (None, None) => {}
         }
+    }
+
+    /// [`TriadModel::draw_block`] when the slow terms update every `M > 1` samples: the white
+    /// noise drawn ahead as there, and the updates of the held slow terms that fall in the block
+    /// (after every `M`-th sample; at most [`MAX_UPDATES_PER_BLOCK`]) computed in one go: each
+    /// term's draws for them in one [`NormalStream::fill`] (3 per update, into the term's block,
+    /// which is unused when `M > 1`), then `r += K sqrt(M dt) w`, `g = phi_M g + sigma sqrt(1 -
+    /// phi_M^2) w` (the recursions of the module docs with `dt` replaced by `M dt`) update by
+    /// update, and the held sum `r + g` after each into `held_next`, which
+    /// [`TriadModel::measure`] takes at the update instants.
+    #[inline(never)]
+    fn draw_block_held(&mut self) {
+        self.next_in_block = 0;
         if let Some(white) = &mut self.white {
-            for nk in white.block.chunks_exact_mut(3) {
-                for (n, s) in nk.iter_mut().zip(white.std) {
-                    *n *= s;
-                }
-            }
+            white.draws.top_up();
+            white.draws.fill(&mut white.block);
+        }
+        self.held_at = 0;
+        // Updates after samples left - 1, left - 1 + M, ... of this block (`1 <= left <= M`).
+        let left = self.drift_left;
+        let updates = if left > BLOCK_SAMPLES as u64 {
+            0
+        } else {
+            // At most 1 + 62 / 2 = 32 for M >= 2.
+            (1 + (BLOCK_SAMPLES as u64 - left) / self.drift_every).min(MAX_UPDATES_PER_BLOCK as u64) as usize
+        };
+        if updates == 0 || self.held_drift.is_none() {
+            return;
+        }
+        if let Some(rw) = &mut self.random_walk {
+            rw.draws.fill(&mut rw.block[..3 * updates]);
+        }
+        if let Some(gm) = &mut self.gauss_markov {
+            gm.draws.fill(&mut gm.block[..3 * updates]);
+        }
+        for (u, next) in self.held_next[..updates].iter_mut().enumerate() {
+            let r = self.random_walk.as_mut().map(|rw| {
+                let w = DVec3::from_slice(&rw.block[3 * u..3 * u + 3]);
+                let r = DVec3::from_array(rw.state) + DVec3::from_array(rw.step_std) * w;
+                rw.state = r.to_array();
+                r
+            });
+            let g = self.gauss_markov.as_mut().map(|gm| {
+                let w = DVec3::from_slice(&gm.block[3 * u..3 * u + 3]);
+                let g = DVec3::from_array(gm.phi) * DVec3::from_array(gm.state)
+                    + DVec3::from_array(gm.drive_std) * w;
+                gm.state = g.to_array();
+                g
+            });
+            *next = held_sum(r, g).unwrap_or(DVec3::ZERO);
         }
     }
 
@@ -400,14 +536,30 @@ impl TriadModel {
             self.next_in_block
         };
         self.next_in_block = k + 1;
-        if let Some(rw) = &self.random_walk {
-            y += at(&rw.block, k);
-        }
-        if let Some(gm) = &self.gauss_markov {
-            y += at(&gm.block, k);
+        if let Some(d) = self.held_drift {
+            // Slow terms held between updates every M > 1 samples.
+            y += d;
+            self.drift_left -= 1;
+            if self.drift_left == 0 {
+                // The update after this sample, computed with the block.
+                self.drift_left = self.drift_every;
+                if let Some(next) = self.held_next.get(self.held_at) {
+                    self.held_drift = Some(*next);
+                }
+                self.held_at += 1;
+            }
+        } else {
+            // Every sample (M = 1), or no slow term on (then both are `None`).
+            if let Some(rw) = &self.random_walk {
+                y += at(&rw.block, k);
+            }
+            if let Some(gm) = &self.gauss_markov {
+                y += at(&gm.block, k);
+            }
         }
         if let Some(w) = &self.white {
-            y += at(&w.block, k);
+            // sigma n_k: the same product as scaling the block ahead, bit for bit.
+            y += DVec3::from_array(w.std) * at(&w.block, k);
         }
         if let Some(q) = &self.quantiser {
             let mut a = y.to_array();
