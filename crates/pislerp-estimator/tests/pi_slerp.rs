@@ -251,8 +251,14 @@ fn mag_gate_rejects_a_disturbed_field_and_keeps_heading() {
         ..PiSlerpParams::default()
     };
     let mut f = PiSlerp::<f64>::new(params, 1.0 / 60.0, given(q)).unwrap();
-    let err = run(&mut f, &samples);
-    assert!(f.status().mag_rejected);
+    let mut err = Vec::new();
+    for (i, (s, truth)) in samples.iter().enumerate() {
+        f.update(s);
+        err.push(pislerp_quat::angle_between(f.attitude(), *truth));
+        // Every correction (the samples between corrections do not judge the field) rejects it.
+        let st = f.status();
+        assert!(st.correction_skipped || st.mag_rejected, "sample {i}: {st:?}");
+    }
     assert!(err.iter().all(|e| *e < 1e-9));
     // (5 s: well within the gate's default 60 s rejection limit.)
     // Without the gate the disturbance turns the heading.
@@ -521,6 +527,8 @@ fn state_round_trip_and_reset() {
     let mut f = PiSlerp::<f64>::new(PiSlerpParams::default(), 1.0 / 60.0, given(q)).unwrap();
     run(&mut f, &samples[..60]);
     let saved = f.state();
+    // Saved between two corrections (its attitude's norm a few ulp off 1): restored as it was.
+    assert!(saved.since_correction_s > 0.0 && f.status().correction_skipped);
     let mut g = f.clone();
     run(&mut f, &samples[60..]);
     assert!(g.set_state(saved));
@@ -597,13 +605,13 @@ fn small_rotation_and_exact_steps_agree_on_a_slow_turn() {
         let mut f = PiSlerp::<f64>::new(p, 1.0 / 60.0, given(turn_start(0.3))).unwrap();
         rms(&run(&mut f, &samples))
     };
-    // The exact step follows the exact rates (what is left, 1.2e-6 rad, is the second order of
-    // the interval's mean readings turned to the correction's sample, `interval_readings`: with
-    // the default correction every 0.2 s or 2 deg it is 7 samples here; below 1e-6 at the old
-    // default of 0.05 s); eq. 5's second-order error (about 2e-7 rad a step here, always the same
-    // way) is held by the correction at a steady few 1e-5 rad.
+    // The exact step follows the exact rates (what is left, 2.9e-6 rad, is the second order of
+    // the interval's mean readings turned to the correction's sample, `interval_readings`, with
+    // the default correction after every 2 deg of this 6.9 deg/s turn, 17 samples; 1.2e-6 rad at
+    // 0.2 s, below 1e-6 at 0.05 s); eq. 5's second-order error (about 2e-7 rad a step here, always
+    // the same way) is held by the correction at a steady few 1e-5 rad.
     let (exact, small) = (run_with(GyroStep::Exact), run_with(GyroStep::SmallRotations));
-    assert!(exact < 2e-6, "{exact}");
+    assert!(exact < 4e-6, "{exact}");
     assert!(small < 5e-4 && small > exact, "{small}");
 }
 

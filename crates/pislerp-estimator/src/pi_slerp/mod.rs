@@ -34,7 +34,7 @@
 //! ## Multi-rate correction (`correction_interval_s`, `correction_max_rotation_deg`)
 //! Steps 2-7 and the estimators around them (accelerometer bias, angle of attack, magnetometer
 //! gate, hard-iron fit, rest detection) run once per correction: at most `correction_interval_s`
-//! apart (default 0.2 s; 0: every sample, the paper's filter, bit for bit the filter before this
+//! apart (default 0.3 s; 0: every sample, the paper's filter, bit for bit the filter before this
 //! option), and sooner once the gyro has turned by `correction_max_rotation_deg` (default 2 deg)
 //! since the last one. Every sample takes step 1 (without renormalisation between corrections,
 //! [`GyroStep::apply_between_corrections`]) and adds its accelerometer, gyro and magnetometer
@@ -76,7 +76,7 @@ pub use hard_iron::{HardIron, HardIronState};
 pub use params::{Construction, Gains, GyroStep, MagGate, PiSlerpParams, RestDetection};
 
 use params::Coefficients;
-use pislerp_quat::{Real, Vector3, exp, log};
+use pislerp_quat::{Quaternion, Real, Vector3, exp, log};
 
 use crate::body_to_earth::BodyToEarth;
 use crate::centripetal::corrected_acc;
@@ -230,7 +230,10 @@ impl<R: Real> PiSlerp<R> {
     }
 
     /// Restores a state (e.g. one saved earlier). A zero or non-finite attitude, or any other
-    /// non-finite number, is refused (`false`, state unchanged); the attitude is renormalised.
+    /// non-finite number, is refused (`false`, state unchanged); an attitude whose squared norm is
+    /// more than 1e-4 from 1 is renormalised. (Between corrections the attitude's norm walks by
+    /// rounding only, a few ulp a step, [`GyroStep::apply_between_corrections`]: a state saved
+    /// there is restored as it was, so the filter goes on bit for bit.)
     pub fn set_state(&mut self, state: PiSlerpState<R>) -> bool {
         let finite = state.bias_correction_rad_s.is_finite()
             && state.rest_time_s.is_finite()
@@ -252,7 +255,10 @@ impl<R: Real> PiSlerp<R> {
             && state.own_mag_ref_ned.is_none_or(|v| v.is_finite())
             && state.mag_gate_ref_ned.is_none_or(|v| v.is_finite())
             && state.hard_iron.is_none_or(|h| h.is_finite());
-        match pislerp_quat::try_normalize(state.attitude) {
+        let near_unit = (state.attitude.length_squared() - R::ONE).abs() <= R::from_f64(1e-4);
+        let attitude =
+            if near_unit { Some(state.attitude) } else { pislerp_quat::try_normalize(state.attitude) };
+        match attitude {
             Some(q) if finite => {
                 self.state = PiSlerpState { attitude: q, ..state };
                 true
@@ -512,29 +518,29 @@ impl<R: Real> AttitudeEstimator<R> for PiSlerp<R> {
 
 impl<R: Real> PiSlerp<R> {
     /// The usual step between two corrections, taken straight from the sample: when the filter is
-    /// initialised, `dt_s` is positive and within `max_dt_s`, the gyro finite and the correction
-    /// not yet due, it does what [`checked_step`](Self::checked_step) would do for that sample
-    /// ([`check`], then [`propagate`](Self::propagate)), bit for bit, and returns
-    /// `true`; otherwise it returns `false` having changed nothing. Three quarters of the steps at
-    /// the default interval and 60 Hz take this path, so it skips what the general path spends on
-    /// building the checked sample and choosing among its outcomes (measured with
-    /// benches/step_instructions.sh and tools/callgrind_paths.py, f32: 221 -> 193 instructions
-    /// for a step between corrections, the correction step 27 more).
+    /// initialised, `dt_s` is positive and within `max_dt_s`, the correction not yet due (neither
+    /// by time nor by rotation) and the step's rotation within the series range of the gyro step
+    /// (which a non-finite gyro is not: `GyroStep::series_step` is `false` for it, so no separate
+    /// finiteness test is needed), it does what [`checked_step`](Self::checked_step) would do for
+    /// that sample ([`check`], then [`propagate`](Self::propagate)), bit for bit, and returns
+    /// `true`; otherwise it returns `false` having changed nothing. Most steps take this path (16 in
+    /// 17 on the bench's 60 Hz flight), so it skips what the general path spends on building the
+    /// checked sample and choosing among its outcomes, and it has no call to the trigonometric
+    /// step of a large rotation (measured with benches/step_instructions.sh and
+    /// tools/callgrind_paths.py: benches/README.md).
     #[inline(always)]
     fn step_between_corrections(&mut self, s: &Sample<R>) -> bool {
         let k = &self.coefficients;
         let (dt_s, g) = (s.dt_s, s.gyr_rad_s);
         let elapsed_s = self.state.since_correction_s + dt_s;
-        // `x - x` is 0 for a finite `x` and NaN otherwise (as in `check`); a NaN `dt_s` fails the
-        // comparisons. At `correction_interval_s == 0` the last test always fails.
-        #[allow(clippy::eq_op)]
-        let finite = (g.x() - g.x()) + (g.y() - g.y()) + (g.z() - g.z()) == R::ZERO;
-        if !(finite
-            && dt_s > R::ZERO
+        // A NaN `dt_s` fails the comparisons. At `correction_interval_s == 0` the time test always
+        // fails.
+        if !(dt_s > R::ZERO
             && dt_s <= k.max_dt_s
             && self.state.initialised
             && elapsed_s + dt_s * R::HALF < k.correction_interval_s
-            && !self.rotation_due(g, dt_s))
+            && !self.rotation_due(g, dt_s)
+            && GyroStep::series_step(g + self.state.bias_correction_rad_s, dt_s))
         {
             return false;
         }

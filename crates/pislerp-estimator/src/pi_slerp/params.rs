@@ -93,10 +93,9 @@ impl GyroStep {
         omega_rad_s: Q::Vec3,
         dt_s: Q::Real,
     ) -> Q {
-        let theta = omega_rad_s * dt_s;
-        let limit = Q::Real::SERIES_MAX_ANGLE;
         // `false` for an infinite or NaN rotation: those take the checked step.
-        if theta.length_squared() < limit * limit {
+        if Self::series_step(omega_rad_s, dt_s) {
+            let theta = omega_rad_s * dt_s;
             match self {
                 Self::Exact => q * exp(theta),
                 Self::SmallRotations => q * small_rotations(theta),
@@ -104,6 +103,14 @@ impl GyroStep {
         } else {
             self.apply_large(q, omega_rad_s, dt_s)
         }
+    }
+
+    /// Whether the step between corrections takes the series increment: the rotation `omega dt`
+    /// below [`Real::SERIES_MAX_ANGLE`] (`false` for an infinite or NaN one).
+    #[inline(always)]
+    pub(crate) fn series_step<V: Vector3>(omega_rad_s: V, dt_s: V::Real) -> bool {
+        let limit = V::Real::SERIES_MAX_ANGLE;
+        (omega_rad_s * dt_s).length_squared() < limit * limit
     }
 
     /// [`apply`](Self::apply) out of line, for the rare large rotation between corrections: kept
@@ -263,7 +270,7 @@ pub struct PiSlerpParams {
     pub max_dt_s: f64,
     /// Gravity, m/s^2 (default 9.80665): the unit `g` of the accelerometer gate.
     pub gravity_m_s2: f64,
-    /// Longest time between two accelerometer/magnetometer corrections, s, in [0, 1] (default 0.2,
+    /// Longest time between two accelerometer/magnetometer corrections, s, in [0, 1] (default 0.3,
     /// with `correction_max_rotation_deg` 2, from the sweep in
     /// `configs/sweeps/pi-slerp-correction-rotation.md`; 0: a correction at every sample, the
     /// paper's filter). Every sample propagates the attitude with the gyro and the
@@ -271,7 +278,7 @@ pub struct PiSlerpParams {
     /// gates, low-pass, the accelerometer/magnetometer attitude, error, integral, SLERP, the
     /// accelerometer-bias and angle-of-attack estimates, the magnetometer gate, the hard-iron fit,
     /// rest detection) runs at the first sample with a usable accelerometer once this interval has
-    /// elapsed (within half a sample, so 0.2 s at 60 Hz is every 12th sample) or the gyro has turned
+    /// elapsed (within half a sample, so 0.3 s at 60 Hz is every 18th sample) or the gyro has turned
     /// by `correction_max_rotation_deg`, on the interval's
     /// mean accelerometer, gyro and magnetometer readings (an anti-aliasing box-car, turned to the
     /// sample's body frame; the airspeed of the sample itself), with every gain computed for the time elapsed since the last correction (at
@@ -321,7 +328,7 @@ impl Default for PiSlerpParams {
             acc_bias_tau_s: Some(200.0),
             max_dt_s: 0.5,
             gravity_m_s2: STANDARD_GRAVITY_M_S2,
-            correction_interval_s: 0.2,
+            correction_interval_s: 0.3,
             correction_max_rotation_deg: 2.0,
         }
     }
