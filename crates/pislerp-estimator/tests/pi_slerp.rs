@@ -254,7 +254,7 @@ fn mag_gate_rejects_a_disturbed_field_and_keeps_heading() {
     let mut err = Vec::new();
     for (i, (s, truth)) in samples.iter().enumerate() {
         f.update(s);
-        err.push(pislerp_quat::angle_between(f.attitude(), *truth));
+        err.push(angle_between(f.attitude(), *truth));
         // Every correction (the samples between corrections do not judge the field) rejects it.
         let st = f.status();
         assert!(st.correction_skipped || st.mag_rejected, "sample {i}: {st:?}");
