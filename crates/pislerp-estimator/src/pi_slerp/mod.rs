@@ -444,10 +444,14 @@ struct SampleReadings<R: Real> {
     mag_usable: bool,
 }
 
-/// A checked reading as the vector and whether it is usable (zero when not).
-#[inline(always)]
-fn with_usable<V: Vector3>(v: Option<V>) -> (V, bool) {
-    v.map_or((V::ZERO, false), |v| (v, true))
+impl<R: Real> SampleReadings<R> {
+    /// The readings of a checked sample (an unusable vector as zero, not usable).
+    #[inline(always)]
+    fn of(c: &Checked<R>) -> Self {
+        let (acc_m_s2, acc_usable) = c.acc_m_s2.map_or((R::Vec3::ZERO, false), |a| (a, true));
+        let (mag_nt, mag_usable) = c.mag.map_or((R::Vec3::ZERO, false), |m| (m, true));
+        Self { dt_s: c.dt_s, gyr_rad_s: c.gyr_rad_s, acc_m_s2, acc_usable, mag_nt, mag_usable }
+    }
 }
 
 /// The readings a correction uses ([`PiSlerp::interval_readings`]).
@@ -588,18 +592,7 @@ impl<R: Real> PiSlerp<R> {
             || self.rotation_due(checked.gyr_rad_s, checked.dt_s);
         let due = k.correct_every_sample || (time_due && checked.acc_m_s2.is_some());
         if self.state.initialised && !due {
-            let c = &checked;
-            let ((acc_m_s2, acc_usable), (mag_nt, mag_usable)) =
-                (with_usable(c.acc_m_s2), with_usable(c.mag));
-            let readings = SampleReadings {
-                dt_s: c.dt_s,
-                gyr_rad_s: c.gyr_rad_s,
-                acc_m_s2,
-                acc_usable,
-                mag_nt,
-                mag_usable,
-            };
-            self.propagate(readings, elapsed_s, time_due, c.status);
+            self.propagate(SampleReadings::of(&checked), elapsed_s, time_due, checked.status);
             return;
         }
         self.correction_step(sample, checked, elapsed_s);
