@@ -567,7 +567,7 @@ impl<R: Real> PiSlerp<R> {
     /// squared.
     #[inline(always)]
     fn rotation_due(&self, gyr_rad_s: R::Vec3, dt_s: R) -> bool {
-        ((self.state.gyr_sum_rad_s + gyr_rad_s) * dt_s).length_squared()
+        (self.state.gyr_sum_rad_s + gyr_rad_s).length_squared() * (dt_s * dt_s)
             >= self.coefficients.correction_max_rotation2
     }
 
