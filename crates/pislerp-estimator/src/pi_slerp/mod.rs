@@ -544,7 +544,7 @@ impl<R: Real> PiSlerp<R> {
             && self.state.initialised
             && elapsed_s + dt_s * R::HALF < k.correction_interval_s
             && !self.rotation_due(g, dt_s)
-            && GyroStep::series_step(g + self.state.bias_correction_rad_s, dt_s))
+            && GyroStep::series_step((g + self.state.bias_correction_rad_s) * dt_s))
         {
             return false;
         }

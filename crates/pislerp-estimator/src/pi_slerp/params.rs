@@ -93,9 +93,9 @@ impl GyroStep {
         omega_rad_s: Q::Vec3,
         dt_s: Q::Real,
     ) -> Q {
+        let theta = omega_rad_s * dt_s;
         // `false` for an infinite or NaN rotation: those take the checked step.
-        if Self::series_step(omega_rad_s, dt_s) {
-            let theta = omega_rad_s * dt_s;
+        if Self::series_step(theta) {
             match self {
                 Self::Exact => q * exp(theta),
                 Self::SmallRotations => q * small_rotations(theta),
@@ -105,12 +105,13 @@ impl GyroStep {
         }
     }
 
-    /// Whether the step between corrections takes the series increment: the rotation `omega dt`
-    /// below [`Real::SERIES_MAX_ANGLE`] (`false` for an infinite or NaN one).
+    /// Whether the step between corrections takes the series increment: the step's rotation
+    /// vector `theta_rad` (`omega dt`) shorter than [`Real::SERIES_MAX_ANGLE`] (`false` for an
+    /// infinite or NaN one).
     #[inline(always)]
-    pub(crate) fn series_step<V: Vector3>(omega_rad_s: V, dt_s: V::Real) -> bool {
+    pub(crate) fn series_step<V: Vector3>(theta_rad: V) -> bool {
         let limit = V::Real::SERIES_MAX_ANGLE;
-        (omega_rad_s * dt_s).length_squared() < limit * limit
+        theta_rad.length_squared() < limit * limit
     }
 
     /// [`apply`](Self::apply) out of line, for the rare large rotation between corrections: kept
