@@ -478,7 +478,7 @@ fn rest_detection_learns_the_bias_fast() {
     let q = DQuat::from_rotation_z(0.2);
     let bias = DVec3::new(0.01, 0.0, -0.01);
     let samples = stationary(q, 20.0, 100.0, bias);
-    let mut f = PiSlerp::<f64>::new(PiSlerpParams::default(), 0.01, given(q)).unwrap();
+    let mut f = PiSlerp::<f64>::new(PiSlerpParams::hand_held(), 0.01, given(q)).unwrap();
     run(&mut f, &samples);
     assert!(f.status().at_rest);
     assert!((f.gyro_bias_rad_s() - bias).length() < 1e-4);
@@ -487,6 +487,39 @@ fn rest_detection_learns_the_bias_fast() {
             .unwrap();
     run(&mut no_rest, &samples);
     assert!((no_rest.gyro_bias_rad_s() - bias).length() > 10.0 * (f.gyro_bias_rad_s() - bias).length());
+}
+
+/// The fixed-wing set rests on the ground, where a pitot reads its offset (here -1.5 m/s), and
+/// learns the bias there as the hand-held set does.
+#[test]
+fn fixed_wing_rests_with_a_low_airspeed() {
+    let q = DQuat::from_rotation_z(0.2);
+    let bias = DVec3::new(0.01, 0.0, -0.01);
+    let samples: Vec<_> =
+        stationary(q, 20.0, 100.0, bias).into_iter().map(|(s, t)| (s.with_airspeed(-1.5), t)).collect();
+    let mut f = PiSlerp::<f64>::new(PiSlerpParams::fixed_wing(), 0.01, given(q)).unwrap();
+    run(&mut f, &samples);
+    assert!(f.status().at_rest);
+    assert!((f.gyro_bias_rad_s() - bias).length() < 1e-4);
+}
+
+/// The fixed-wing set never rests without an airspeed (it cannot tell rest from calm cruise) nor
+/// with one above `max_airspeed_m_s`.
+#[test]
+fn fixed_wing_does_not_rest_without_a_low_airspeed() {
+    let q = DQuat::from_rotation_z(0.2);
+    let samples = stationary(q, 20.0, 100.0, DVec3::new(0.01, 0.0, -0.01));
+    for airspeed in [None, Some(5.5), Some(25.0)] {
+        let mut f = PiSlerp::<f64>::new(PiSlerpParams::fixed_wing(), 0.01, given(q)).unwrap();
+        for (s, _) in &samples {
+            let s = match airspeed {
+                Some(v) => s.with_airspeed(v),
+                None => *s,
+            };
+            f.update(&s);
+            assert!(!f.status().at_rest, "rest declared with airspeed {airspeed:?}");
+        }
+    }
 }
 
 #[test]

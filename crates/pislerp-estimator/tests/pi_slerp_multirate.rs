@@ -33,6 +33,8 @@ fn every_sample_params() -> PiSlerpParams {
             min_duration_s: 1.5,
             tau_s: 0.5,
             bias_tau_s: 2.0,
+            max_airspeed_m_s: 5.0,
+            needs_airspeed: false,
         }),
         hard_iron: Some(HardIron {
             window_s: 600.0,

@@ -163,13 +163,15 @@ pub fn trial_files(dir: &Path) -> Result<Vec<PathBuf>, CliError> {
     Ok(files)
 }
 
-/// Runs every spec over one trial (in parallel) and scores it.
+/// Runs every spec over one trial (in parallel) and scores it. A `pi-slerp` spec without a
+/// `preset` runs with the hand-held set ([`EstimatorSpec::for_hand_held`]): BROAD's trials are a
+/// hand-held sensor without an airspeed.
 pub fn score_trial(specs: &[EstimatorSpec], trial: &BroadTrial) -> Result<Vec<BroadScore>, CliError> {
     let truth: Vec<Option<DQuat>> = trial.rows.iter().map(|r| r.truth).collect();
     specs
         .par_iter()
         .map(|spec| {
-            let run = run_estimator(spec, &trial.rows, &[], Initialisation::FirstSample)
+            let run = run_estimator(&spec.for_hand_held(), &trial.rows, &[], Initialisation::FirstSample)
                 .map_err(|e| CliError::new(format!("{}: {}", trial.name, e.message)))?;
             Ok(score(&run.estimates, &truth, &trial.movement))
         })

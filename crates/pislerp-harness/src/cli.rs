@@ -32,6 +32,27 @@ pub enum Command {
     /// A parameter grid of one estimator over BROAD trials and/or simulated flights: the best
     /// common parameter set, the whole grid as CSV and as a heat map.
     Sweep(SweepArgs),
+    /// A family of flights (run configs with a sensor class and a tuning or check half), each
+    /// flown with N Monte Carlo seeds: every estimator's figures per flight, and its median and
+    /// worst flight per class and half.
+    Family(FamilyArgs),
+}
+
+/// A family of flights, each flown with N Monte Carlo seeds.
+#[derive(Debug, Args)]
+pub struct FamilyArgs {
+    /// Family file (TOML: `runs`, `[[estimators]]`, `[[flights]]` with `config`, `class`, `half`;
+    /// keys in configs/README.md).
+    pub family: PathBuf,
+    /// Monte Carlo runs per flight. Default: the family file's `runs`.
+    #[arg(long)]
+    pub runs: Option<u32>,
+    /// Estimators to run instead of the family file's (TOML: `[[estimators]]` entries).
+    #[arg(long)]
+    pub config: Option<PathBuf>,
+    /// Output directory for summary.json. Default: `out/family-<family file name without .toml>`.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
 }
 
 /// The whole scenario: flight truth, sensors, every configured estimator, metrics and plots.

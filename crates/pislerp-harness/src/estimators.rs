@@ -64,7 +64,8 @@ impl From<GyroStepName> for GyroStep {
 pub struct PiSlerpSpec {
     /// Name in outputs (default `pi-slerp`).
     pub label: Option<String>,
-    /// `"improved"` (default) or `"paper"`.
+    /// `"fixed-wing"` (default for flights and streams), `"hand-held"` (default for BROAD trials)
+    /// or `"paper"`; `"improved"` is `"fixed-wing"`.
     pub preset: Option<Preset>,
     /// Paper per-sample SLERP fraction (with `ki`: selects per-sample gains).
     pub kp: Option<f64>,
@@ -98,6 +99,10 @@ pub struct PiSlerpSpec {
     pub airspeed_rate_tau_s: Option<f64>,
     /// Rest detection on/off.
     pub rest: Option<bool>,
+    /// Rest detection: largest airspeed at rest, m/s (`inf`: any).
+    pub rest_max_airspeed_m_s: Option<f64>,
+    /// Rest detection: whether rest needs an airspeed reading (fixed-wing `true`, hand-held `false`).
+    pub rest_needs_airspeed: Option<bool>,
     /// Hard-iron estimation on/off.
     pub hard_iron: Option<bool>,
     /// Hard-iron fit: time constant of its averages, s.
@@ -134,8 +139,12 @@ pub struct PiSlerpSpec {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Preset {
-    /// [`PiSlerpParams::default`].
+    /// [`PiSlerpParams::default`], the same as `fixed-wing`.
     Improved,
+    /// [`PiSlerpParams::fixed_wing`].
+    FixedWing,
+    /// [`PiSlerpParams::hand_held`].
+    HandHeld,
     /// [`PiSlerpParams::paper`].
     Paper,
 }
@@ -223,6 +232,18 @@ impl EstimatorSpec {
         }
     }
 
+    /// The spec for hand-held data (BROAD's trials): a `pi-slerp` without a `preset` takes the
+    /// hand-held set ([`PiSlerpParams::hand_held`]: rest without an airspeed); every other spec
+    /// is returned as it is.
+    pub fn for_hand_held(&self) -> Self {
+        match self {
+            Self::PiSlerp(s) if s.preset.is_none() => {
+                Self::PiSlerp(Box::new(PiSlerpSpec { preset: Some(Preset::HandHeld), ..(**s).clone() }))
+            }
+            other => other.clone(),
+        }
+    }
+
     /// The name in outputs: the label, or the kind's name.
     pub fn label(&self) -> String {
         let (label, kind) = match self {
@@ -238,7 +259,8 @@ impl EstimatorSpec {
     pub fn pi_slerp_params(spec: &PiSlerpSpec) -> PiSlerpParams {
         let mut p = match spec.preset {
             Some(Preset::Paper) => PiSlerpParams::paper(PAPER_DEFAULT_KP, PAPER_DEFAULT_KI),
-            _ => PiSlerpParams::default(),
+            Some(Preset::HandHeld) => PiSlerpParams::hand_held(),
+            Some(Preset::FixedWing | Preset::Improved) | None => PiSlerpParams::fixed_wing(),
         };
         match (spec.kp, spec.ki, spec.tau_s, spec.bias_tau_s) {
             (None, None, None, None) => {}
@@ -322,6 +344,14 @@ impl EstimatorSpec {
             Some(false) => p.rest = None,
             Some(true) if p.rest.is_none() => p.rest = Some(RestDetection::default()),
             _ => {}
+        }
+        if let Some(r) = p.rest.as_mut() {
+            if let Some(v) = spec.rest_max_airspeed_m_s {
+                r.max_airspeed_m_s = v;
+            }
+            if let Some(v) = spec.rest_needs_airspeed {
+                r.needs_airspeed = v;
+            }
         }
         set_zero_off(&mut p.acc_lowpass_tau_s, spec.acc_lowpass_tau_s);
         set_zero_off(&mut p.acc_bias_tau_s, spec.acc_bias_tau_s);

@@ -2,7 +2,7 @@
 //!
 //! It composes the other crates of the workspace (flight truth, geomagnetic model, sensor
 //! simulator, estimators) into the commands of `CONVENTIONS.md`: `run`, `simulate`, `estimate`,
-//! `field`, `broad` and `sweep`. The command-line grammar lives in [`cli`]; each command's job in
+//! `field`, `broad`, `sweep` and `family`. The command-line grammar lives in [`cli`]; each command's job in
 //! its own module, dispatched by [`dispatch`].
 //!
 //! Depends on: `pislerp-flight`, `pislerp-sensors`, `pislerp-igrf`, `pislerp-estimator` and
@@ -19,6 +19,7 @@ pub mod drive;
 pub mod error;
 pub mod estimate;
 pub mod estimators;
+pub mod family;
 pub mod field;
 pub mod metrics;
 pub mod output;
@@ -47,5 +48,6 @@ pub fn dispatch(command: Option<Command>) -> Result<(), CliError> {
         Some(Command::Field(args)) => field::run(&args),
         Some(Command::Broad(args)) => broad_cmd::run(&args),
         Some(Command::Sweep(args)) => sweep_cmd::run(&args),
+        Some(Command::Family(args)) => family::run(&args),
     }
 }

@@ -59,6 +59,8 @@ pub fn valid_parameters(kind: &str) -> &'static [&'static str] {
             "alpha_estimation_tau_s",
             "airspeed_rate_tau_s",
             "rest",
+            "rest_max_airspeed_m_s",
+            "rest_needs_airspeed",
             "hard_iron",
             "hard_iron_window_s",
             "hard_iron_min_spread",

@@ -153,9 +153,6 @@ pub struct PiSlerpState<R: Real> {
     pub mag_sum_nt: R::Vec3,
     /// How many readings `mag_sum_nt` holds.
     pub mag_readings_since_correction: u32,
-    /// Whether every sample since the last correction met the rest conditions (rest detection
-    /// judges every sample, the timer advances at corrections).
-    pub still_since_correction: bool,
 }
 
 /// The PI-SLERP attitude filter. See the [module docs](self) for the step.
@@ -215,7 +212,6 @@ impl<R: Real> PiSlerp<R> {
             readings_since_correction: 0,
             mag_sum_nt: R::Vec3::ZERO,
             mag_readings_since_correction: 0,
-            still_since_correction: true,
         }
     }
 
@@ -353,7 +349,8 @@ impl<R: Real> PiSlerp<R> {
     /// renormalisation ([`GyroStep::apply_between_corrections`]).
     #[inline(always)]
     fn propagate(&mut self, readings: SampleReadings<R>, elapsed_s: R, overdue: bool, status: Status) {
-        let SampleReadings { dt_s, gyr_rad_s, acc_m_s2, acc_usable, mag_nt, mag_usable } = readings;
+        let SampleReadings { dt_s, gyr_rad_s, acc_m_s2, acc_usable, mag_nt, mag_usable, airspeed_m_s } =
+            readings;
         // (Stored first, `at_rest` set below: fewer values live across the step.)
         self.status = Status { correction_skipped: true, ..status };
         let k = &self.coefficients;
@@ -377,12 +374,10 @@ impl<R: Real> PiSlerp<R> {
             self.state.mag_readings_since_correction =
                 self.state.mag_readings_since_correction.saturating_add(1);
         }
-        if k.rest_on {
-            let still =
-                self.state.still_since_correction && still(gyr_rad_s, acc_usable.then_some(acc_m_s2), k);
-            self.state.still_since_correction = still;
-            self.status.at_rest = still && self.state.rest_time_s >= k.rest_min_duration_s;
-        }
+        // Rest is judged at corrections; between them the last judgement stands, unless this
+        // sample's airspeed says the vehicle flies.
+        self.status.at_rest =
+            k.rest_on && self.state.rest_time_s >= k.rest_min_duration_s && !flying(airspeed_m_s, k);
     }
 }
 
@@ -442,15 +437,17 @@ struct SampleReadings<R: Real> {
     mag_nt: R::Vec3,
     /// Whether a magnetometer reading was given and is usable.
     mag_usable: bool,
+    /// Airspeed, m/s, if given (rest detection's airspeed condition).
+    airspeed_m_s: Option<R>,
 }
 
 impl<R: Real> SampleReadings<R> {
     /// The readings of a checked sample (an unusable vector as zero, not usable).
     #[inline(always)]
-    fn of(c: &Checked<R>) -> Self {
+    fn of(c: &Checked<R>, airspeed_m_s: Option<R>) -> Self {
         let (acc_m_s2, acc_usable) = c.acc_m_s2.map_or((R::Vec3::ZERO, false), |a| (a, true));
         let (mag_nt, mag_usable) = c.mag.map_or((R::Vec3::ZERO, false), |m| (m, true));
-        Self { dt_s: c.dt_s, gyr_rad_s: c.gyr_rad_s, acc_m_s2, acc_usable, mag_nt, mag_usable }
+        Self { dt_s: c.dt_s, gyr_rad_s: c.gyr_rad_s, acc_m_s2, acc_usable, mag_nt, mag_usable, airspeed_m_s }
     }
 }
 
@@ -465,33 +462,45 @@ struct IntervalReadings<R: Real> {
     lag_rad: Option<R::Vec3>,
 }
 
-/// Rest detection's conditions on one sample's readings (compared squared: the same decisions as
-/// `|gyr| <= max` and `||a| - g| <= max` except within rounding of a bound).
+/// Rest detection's conditions on a correction's readings: the interval's mean gyro and
+/// accelerometer (compared squared: the same decisions as `|gyr| <= max` and `||a| - g| <= max`
+/// except within rounding of a bound) and the sample's airspeed ([`flying`]).
 #[inline]
-fn still<R: Real>(gyr: R::Vec3, acc: Option<R::Vec3>, k: &Coefficients<R>) -> bool {
+fn still<R: Real>(gyr: R::Vec3, acc: Option<R::Vec3>, airspeed_m_s: Option<R>, k: &Coefficients<R>) -> bool {
     let still_gyro = gyr.length_squared() <= k.rest_max_gyro2;
     let still_acc = acc.is_some_and(|a| {
         let n2 = a.length_squared();
         n2 >= k.rest_acc2.0 && n2 <= k.rest_acc2.1
     });
-    still_gyro && still_acc
+    let grounded = match airspeed_m_s.filter(|v| v.is_finite()) {
+        Some(v) => v <= k.rest_max_airspeed_m_s,
+        None => k.rest_without_airspeed,
+    };
+    still_gyro && still_acc && grounded
 }
 
-/// Rest detection: both conditions must hold, at every sample (`still_since_correction` holds
-/// those between corrections), for `min_duration_s`.
+/// Whether the sample's airspeed says the vehicle flies: above `RestDetection::max_airspeed_m_s`
+/// (no airspeed, or a non-finite one: `false`).
+#[inline(always)]
+fn flying<R: Real>(airspeed_m_s: Option<R>, k: &Coefficients<R>) -> bool {
+    airspeed_m_s.is_some_and(|v| v > k.rest_max_airspeed_m_s)
+}
+
+/// Rest detection at a correction: the conditions ([`still`]) on the interval's mean readings
+/// must hold at consecutive corrections for `min_duration_s`.
 #[inline]
 fn update_rest<R: Real>(
     state: &mut PiSlerpState<R>,
     gyr: R::Vec3,
     acc: Option<R::Vec3>,
+    airspeed_m_s: Option<R>,
     dt_s: R,
     k: &Coefficients<R>,
 ) -> bool {
     if !k.rest_on {
         return false;
     }
-    let interval_still = core::mem::replace(&mut state.still_since_correction, true);
-    if still(gyr, acc, k) && interval_still {
+    if still(gyr, acc, airspeed_m_s, k) {
         state.rest_time_s += dt_s;
     } else {
         state.rest_time_s = R::ZERO;
@@ -556,8 +565,15 @@ impl<R: Real> PiSlerp<R> {
             mag_rejected: s.mag_nt.is_some() && !mag_usable,
             ..Status::default()
         };
-        let readings =
-            SampleReadings { dt_s, gyr_rad_s: g, acc_m_s2: s.acc_m_s2, acc_usable, mag_nt: mag, mag_usable };
+        let readings = SampleReadings {
+            dt_s,
+            gyr_rad_s: g,
+            acc_m_s2: s.acc_m_s2,
+            acc_usable,
+            mag_nt: mag,
+            mag_usable,
+            airspeed_m_s: s.airspeed_m_s,
+        };
         self.propagate(readings, elapsed_s, false, status);
         true
     }
@@ -592,7 +608,12 @@ impl<R: Real> PiSlerp<R> {
             || self.rotation_due(checked.gyr_rad_s, checked.dt_s);
         let due = k.correct_every_sample || (time_due && checked.acc_m_s2.is_some());
         if self.state.initialised && !due {
-            self.propagate(SampleReadings::of(&checked), elapsed_s, time_due, checked.status);
+            self.propagate(
+                SampleReadings::of(&checked, sample.airspeed_m_s),
+                elapsed_s,
+                time_due,
+                checked.status,
+            );
             return;
         }
         self.correction_step(sample, checked, elapsed_s);
@@ -673,7 +694,7 @@ impl<R: Real> PiSlerp<R> {
         // Propagation (eq. 5) with the integral's correction (eq. 28).
         let omega = checked.gyr_rad_s + self.state.bias_correction_rad_s;
         let q_pred = self.params.gyro_step.apply(self.state.attitude, omega, checked.dt_s);
-        let at_rest = update_rest(&mut self.state, checked.gyr_rad_s, checked.acc_m_s2, gain_dt_s, k);
+        let at_rest = update_rest(&mut self.state, gyr, acc_reading, sample.airspeed_m_s, gain_dt_s, k);
         status.at_rest = at_rest;
         // The rest of the step works in the earth frame: the vectors are rotated there once with
         // the predicted attitude (one matrix for four rotations) and the accelerometer/magnetometer

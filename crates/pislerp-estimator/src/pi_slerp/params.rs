@@ -154,20 +154,44 @@ impl Default for MagGate {
     }
 }
 
-/// Rest detection: while the gyro and accelerometer say the vehicle is still, the filter corrects
-/// faster and takes the gyro reading itself as its bias.
+/// Rest detection: while the gyro and accelerometer say the vehicle is still, and its airspeed
+/// says it is not flying, the filter corrects faster and takes the gyro reading itself as its
+/// bias.
+///
+/// The conditions are judged at each correction on the interval's mean readings
+/// (`PiSlerpParams::correction_interval_s`, a box-car over 0.3 s by default), so that an engine's
+/// vibration on the IMU, at tens of hertz, averages out of them: the thresholds are those of a
+/// vehicle on the ground with its engine running, not of a sensor on a desk.
+///
+/// **An aircraft with airspeed is not at rest.** In steady cruise in calm air the gyro reads a
+/// fraction of a degree per second and the accelerometer 1 g: to the gyro and accelerometer alone
+/// it looks like rest, and a rest detector would learn the slow turn rate as gyro bias. So rest is
+/// never declared while the sample's airspeed exceeds `max_airspeed_m_s`. Without an airspeed in
+/// the sample the estimator cannot tell cruise from rest: `needs_airspeed` says what it then
+/// does (the fixed-wing set: no rest at all, so a slow turn is never learnt as bias; the
+/// hand-held set: rest from the gyro and accelerometer alone).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RestDetection {
-    /// Largest gyro norm at rest, deg/s (default 2).
+    /// Largest norm of the interval's mean gyro at rest, deg/s (default 2: above a MEMS gyro's
+    /// bias of about 1 deg/s, below any turn that matters).
     pub max_gyro_deg_s: f64,
-    /// Largest `| |a| - g |` at rest, m/s^2 (default 0.5).
+    /// Largest `| |a| - g |` of the interval's mean accelerometer at rest, m/s^2 (default 0.5).
     pub max_acc_error_m_s2: f64,
-    /// How long both must hold before rest is declared, s (default 1.5).
+    /// How long the conditions must hold before rest is declared, s (default 1.5).
     pub min_duration_s: f64,
     /// Correction time constant at rest, s (default 0.5).
     pub tau_s: f64,
     /// Time constant of the bias estimate at rest (low-pass of the gyro reading), s (default 2).
     pub bias_tau_s: f64,
+    /// Largest airspeed at rest, m/s (default 5: a pitot at rest reads a few m/s of offset and
+    /// noise, even negative ones, and a small aircraft lifts off at 10-15 m/s). A sample whose
+    /// airspeed is above it is never at rest, whatever the gyro and accelerometer say.
+    pub max_airspeed_m_s: f64,
+    /// Whether rest needs an airspeed reading below `max_airspeed_m_s` (default `true`, the
+    /// fixed-wing set: without an airspeed the vehicle may be cruising, so no rest is declared;
+    /// `false` in [`PiSlerpParams::hand_held`]: a sample without an airspeed is judged by the gyro
+    /// and accelerometer alone). A non-finite airspeed counts as none.
+    pub needs_airspeed: bool,
 }
 
 impl Default for RestDetection {
@@ -178,6 +202,8 @@ impl Default for RestDetection {
             min_duration_s: 1.5,
             tau_s: 0.5,
             bias_tau_s: 2.0,
+            max_airspeed_m_s: 5.0,
+            needs_airspeed: true,
         }
     }
 }
@@ -336,6 +362,25 @@ impl Default for PiSlerpParams {
 }
 
 impl PiSlerpParams {
+    /// The fixed-wing set, the same as [`Default`]: rest detection needs an airspeed below
+    /// [`RestDetection::max_airspeed_m_s`], so a stream without an airspeed never rests.
+    pub fn fixed_wing() -> Self {
+        Self::default()
+    }
+
+    /// The hand-held set (a sensor carried, or on a desk or a ground vehicle without a pitot):
+    /// the defaults with rest detected from the gyro and accelerometer alone when a sample has no
+    /// airspeed ([`RestDetection::needs_airspeed`] `false`). Chosen with BROAD's trials
+    /// (`configs/sweeps/broad-race.md`). On a fixed-wing stream without an airspeed it declares
+    /// rest in calm, straight cruise and learns the slow turn rate there as gyro bias: use the
+    /// fixed-wing set there.
+    pub fn hand_held() -> Self {
+        Self {
+            rest: Some(RestDetection { needs_airspeed: false, ..RestDetection::default() }),
+            ..Self::default()
+        }
+    }
+
     /// The paper's filter, every improvement off: per-sample gains `kp`, `ki`, field-first
     /// construction, centripetal correction along body x, small-rotation gyro step, the 0.8-1.2 g
     /// gate, no magnetometer gate, no rest detection, no bias limit, a correction at every sample.
@@ -406,6 +451,14 @@ impl PiSlerpParams {
             non_negative("rest.min_duration_s", r.min_duration_s)?;
             positive("rest.tau_s", r.tau_s)?;
             positive("rest.bias_tau_s", r.bias_tau_s)?;
+            // Infinity is allowed: any airspeed (rest from the gyro and accelerometer alone).
+            if !(r.max_airspeed_m_s >= 0.0) {
+                return Err(ConfigError {
+                    name: "rest.max_airspeed_m_s",
+                    expected: "a value >= 0 (inf: any airspeed)",
+                    got: r.max_airspeed_m_s,
+                });
+            }
         }
         if let Some(t) = self.alpha_estimation_tau_s {
             positive("alpha_estimation_tau_s", t)?;
@@ -510,6 +563,10 @@ pub(crate) struct Coefficients<R> {
     pub rest_acc2: (R, R),
     /// Rest detection: how long the conditions must hold, s.
     pub rest_min_duration_s: R,
+    /// Rest detection: largest airspeed, m/s.
+    pub rest_max_airspeed_m_s: R,
+    /// Rest detection: whether a sample without an airspeed can be at rest.
+    pub rest_without_airspeed: bool,
     /// Gravity, m/s^2.
     pub gravity_m_s2: R,
     /// Largest step integrated, s.
@@ -587,6 +644,8 @@ impl<R: Real> Coefficients<R> {
                 (R::from_f64(lo * lo), R::from_f64(hi * hi))
             }),
             rest_min_duration_s: R::from_f64(p.rest.map_or(0.0, |r| r.min_duration_s)),
+            rest_max_airspeed_m_s: R::from_f64(p.rest.map_or(0.0, |r| r.max_airspeed_m_s)),
+            rest_without_airspeed: p.rest.is_some_and(|r| !r.needs_airspeed),
             gravity_m_s2: R::from_f64(g),
             max_dt_s: R::from_f64(p.max_dt_s),
             k_mag_bias: p.mag_bias_tau_s.map(|t| R::from_f64(low_pass_fraction(dt_s, t))),
