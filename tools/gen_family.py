@@ -146,6 +146,7 @@ def main():
               "# reported beside it. Figures and command: configs/sweeps/family.md.\n"
               "runs = 2\n\n"
               '[[estimators]]\nname = "gyro-only"\n\n[[estimators]]\nname = "pi-slerp"\n\n'
+              '[[estimators]]\nname = "pi-slerp"\nlabel = "pi-slerp-consumer"\npreset = "consumer"\n\n'
               '[[estimators]]\nname = "pi-slerp"\nlabel = "pi-slerp-paper"\npreset = "paper"\n\n'
               + "\n".join(entries))
     (ROOT / "configs" / "family.toml").write_text(family)

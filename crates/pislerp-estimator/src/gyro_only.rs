@@ -25,7 +25,9 @@ impl Default for GyroOnlyParams {
 }
 
 /// Pure gyro integration. With [`Initialisation::FirstSample`] the start comes from the first
-/// valid accelerometer/magnetometer sample; after that those sensors are ignored.
+/// valid accelerometer sample, with the heading of its magnetometer reading (against the sample's
+/// reference field, or magnetic north without one; heading 0 without a magnetometer); after that
+/// those sensors are ignored.
 #[derive(Debug, Clone)]
 pub struct GyroOnly<R: Real> {
     params: GyroOnlyParams,
@@ -56,7 +58,9 @@ impl<R: Real> AttitudeEstimator<R> for GyroOnly<R> {
         let c = match begin_update(
             sample,
             self.params.max_dt_s,
-            false,
+            // The magnetometer sets the start's heading (the paper's comparison curve starts from
+            // the accelerometer/magnetometer attitude); the integration ignores it.
+            true,
             &mut self.attitude,
             &mut self.initialised,
         ) {

@@ -137,3 +137,16 @@ fn reset_returns_to_the_initial_attitude() {
         assert_eq!(est.attitude(), q, "{name}");
     }
 }
+
+/// Gyro-only's first-sample start takes its heading from the magnetometer, as the paper's
+/// comparison curve starts from the accelerometer/magnetometer attitude (not yaw 0).
+#[test]
+fn gyro_only_first_sample_start_has_the_magnetometer_heading() {
+    let q = DQuat::from_rotation_z(1.0) * DQuat::from_rotation_x(0.1);
+    let samples = stationary(q, 1.0, 60.0, DVec3::ZERO);
+    let mut g = GyroOnly::<f64>::new(GyroOnlyParams::default(), Initialisation::FirstSample).unwrap();
+    g.update(&samples[0].0);
+    g.update(&samples[1].0);
+    let err = angle_between(g.attitude(), q).to_degrees();
+    assert!(err < 0.01, "start off by {err} deg");
+}

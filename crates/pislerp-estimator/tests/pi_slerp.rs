@@ -5,7 +5,7 @@ mod common;
 
 use common::*;
 use glam::{DQuat, DVec3};
-use pislerp_estimator::pi_slerp::{Gains, GyroStep, HardIron, MagGate};
+use pislerp_estimator::pi_slerp::{Gains, GyroStep, HardIron, MagGate, RestDetection};
 use pislerp_estimator::vector_attitude::{field_first, gravity_first};
 use pislerp_estimator::{
     AttitudeEstimator, CentripetalModel, Initialisation, PiSlerp, PiSlerpParams, Sample,
@@ -834,4 +834,140 @@ fn error_gain_does_not_follow_a_turn_it_cannot_correct() {
     let regardless = final_error_deg(Some(2.0), f64::INFINITY);
     assert!(held <= 1.01 * off, "held back {held} deg, off {off} deg");
     assert!(regardless > 2.0 * held, "regardless {regardless} deg, held back {held} deg");
+}
+
+/// A slow, gentle turn in calm air (1.1 deg/s, 2.9 deg of bank at 25 m/s): to the gyro and
+/// accelerometer alone it looks like rest (gyro under 2 deg/s, |a| within 0.01 g of 1 g). With an
+/// airspeed above `max_airspeed_m_s` rest is never declared, so the turn rate is not learnt as
+/// gyro bias.
+#[test]
+fn calm_cruise_is_never_rest() {
+    let bias = DVec3::new(0.5f64.to_radians(), 0.0, 0.0);
+    let samples = coordinated_turn(0.05, 25.0, 300.0, 60.0, bias);
+    let mut f =
+        PiSlerp::<f64>::new(PiSlerpParams::fixed_wing(), 1.0 / 60.0, given(turn_start(0.05))).unwrap();
+    for (s, _) in &samples {
+        f.update(s);
+        assert!(!f.status().at_rest, "rest declared at airspeed {:?}", s.airspeed_m_s);
+    }
+    // The hand-held set, which judges rest without the airspeed, is fooled: the check can fail.
+    let mut fooled = PiSlerp::<f64>::new(
+        PiSlerpParams {
+            rest: Some(RestDetection { max_airspeed_m_s: f64::INFINITY, ..RestDetection::default() }),
+            ..PiSlerpParams::default()
+        },
+        1.0 / 60.0,
+        given(turn_start(0.05)),
+    )
+    .unwrap();
+    let rested = samples.iter().any(|(s, _)| {
+        fooled.update(s);
+        fooled.status().at_rest
+    });
+    assert!(rested, "without the airspeed condition the slow turn should look like rest");
+}
+
+/// A flight that starts on the ground: 60 s at rest with the pitot reading 1 m/s, where rest
+/// detection learns a 0.5 deg/s gyro bias, then 5 minutes of the slow turn of
+/// [`calm_cruise_is_never_rest`] at 25 m/s. The bias learnt on the ground is kept in flight (the
+/// PI integral refines it, no rest needed): within 0.05 deg/s at the end. Judged without the
+/// airspeed, the turn is taken as rest and its rate (1.1 deg/s) learnt as bias.
+#[test]
+fn bias_learnt_on_the_ground_is_kept_in_flight() {
+    let bias = DVec3::new(0.5f64.to_radians(), 0.2f64.to_radians(), -0.3f64.to_radians());
+    let ground: Vec<_> = stationary(turn_start(0.05), 60.0, 60.0, bias)
+        .into_iter()
+        .map(|(s, q)| (s.with_airspeed(1.0), q))
+        .collect();
+    let flight = coordinated_turn(0.05, 25.0, 300.0, 60.0, bias);
+    let bias_error_deg_s = |params: PiSlerpParams| {
+        let mut f = PiSlerp::<f64>::new(params, 1.0 / 60.0, given(turn_start(0.05))).unwrap();
+        run(&mut f, &ground);
+        assert!(f.status().at_rest, "not at rest on the ground");
+        let on_ground = (f.gyro_bias_rad_s() - bias).length().to_degrees();
+        run(&mut f, &flight);
+        (on_ground, (f.gyro_bias_rad_s() - bias).length().to_degrees())
+    };
+    let (ground_err, flight_err) = bias_error_deg_s(PiSlerpParams::fixed_wing());
+    assert!(ground_err < 0.01, "bias error on the ground {ground_err} deg/s");
+    assert!(flight_err < 0.05, "bias error after the flight {flight_err} deg/s");
+    let no_airspeed_rule = PiSlerpParams {
+        rest: Some(RestDetection { max_airspeed_m_s: f64::INFINITY, ..RestDetection::default() }),
+        ..PiSlerpParams::default()
+    };
+    let (_, fooled) = bias_error_deg_s(no_airspeed_rule);
+    assert!(fooled > 0.5, "without the airspeed condition: {fooled} deg/s");
+}
+
+/// `bias_tau_s < tau_s` (an integral faster than its proportional loop) is refused when the filter
+/// is built, with a message naming both keys; so is its per-sample form `ki > kp^2`.
+#[test]
+fn integral_faster_than_its_loop_is_refused() {
+    let p = PiSlerpParams {
+        gains: Gains::TimeConstants { tau_s: 150.0, bias_tau_s: 100.0 },
+        ..PiSlerpParams::default()
+    };
+    let e = PiSlerp::<f64>::new(p, 0.01, Initialisation::FirstSample).unwrap_err();
+    assert_eq!(e.name, "bias_tau_s");
+    assert!(e.to_string().contains("tau_s and bias_tau_s"), "{e}");
+    let ok = PiSlerpParams {
+        gains: Gains::TimeConstants { tau_s: 150.0, bias_tau_s: 150.0 },
+        ..PiSlerpParams::default()
+    };
+    assert!(PiSlerp::<f64>::new(ok, 0.01, Initialisation::FirstSample).is_ok());
+    let e = PiSlerp::<f64>::new(PiSlerpParams::paper(0.001, 2e-6), 0.01, Initialisation::FirstSample)
+        .unwrap_err();
+    assert!(e.to_string().contains("kp and ki together"), "{e}");
+}
+
+/// A search of parameter space for runaways: every accepted combination of the correction time
+/// constant, the integral's, the error-dependent and the rate-dependent speed-ups, on a 10-minute
+/// 30 deg turn with a gyro of 0.1 deg/s bias per axis and 0.5 % scale, keeps the error bounded
+/// (below 45 deg: the slowest accepted loop, tau 150 s without speed-ups, holds the turn's
+/// effective 0.2 deg/s error near `b tau` = 30 deg; a runaway goes to 180), and every refused one is refused
+/// for the stability condition.
+#[test]
+fn no_accepted_parameter_set_runs_away() {
+    let bias = DVec3::splat(0.1f64.to_radians());
+    let samples: Vec<_> = coordinated_turn(0.52, 25.0, 600.0, 60.0, bias)
+        .into_iter()
+        .map(|(mut s, q)| {
+            s.gyr_rad_s *= 1.005;
+            (s, q)
+        })
+        .collect();
+    let q0 = turn_start(0.52);
+    let mut worst = (0.0f64, String::new());
+    let (mut accepted, mut refused) = (0, 0);
+    for tau_s in [1.0, 5.0, 20.0, 150.0] {
+        for ratio in [0.5, 1.0, 2.0, 10.0] {
+            for error_gain_ref_deg in [None, Some(0.5), Some(2.0)] {
+                for rate_gain_ref_deg_s in [None, Some(5.0), Some(20.0)] {
+                    let p = PiSlerpParams {
+                        gains: Gains::TimeConstants { tau_s, bias_tau_s: tau_s * ratio },
+                        error_gain_ref_deg,
+                        rate_gain_ref_deg_s,
+                        ..PiSlerpParams::default()
+                    };
+                    let Ok(mut f) = PiSlerp::<f64>::new(p, 1.0 / 60.0, given(q0)) else {
+                        assert!(ratio < 1.0, "refused: tau {tau_s} ratio {ratio}");
+                        refused += 1;
+                        continue;
+                    };
+                    accepted += 1;
+                    let max = run(&mut f, &samples).into_iter().fold(0.0, f64::max).to_degrees();
+                    if max > worst.0 {
+                        worst = (
+                            max,
+                            format!(
+                                "tau {tau_s} ratio {ratio} err {error_gain_ref_deg:?} rate {rate_gain_ref_deg_s:?}"
+                            ),
+                        );
+                    }
+                }
+            }
+        }
+    }
+    assert_eq!((accepted, refused), (108, 36));
+    assert!(worst.0 < 45.0, "largest error {:.1} deg with {}", worst.0, worst.1);
 }

@@ -64,8 +64,8 @@ impl From<GyroStepName> for GyroStep {
 pub struct PiSlerpSpec {
     /// Name in outputs (default `pi-slerp`).
     pub label: Option<String>,
-    /// `"fixed-wing"` (default for flights and streams), `"hand-held"` (default for BROAD trials)
-    /// or `"paper"`; `"improved"` is `"fixed-wing"`.
+    /// `"fixed-wing"` (default for flights and streams), `"hand-held"` (default for BROAD trials),
+    /// `"consumer"` (consumer-grade sensors) or `"paper"`; `"improved"` is `"fixed-wing"`.
     pub preset: Option<Preset>,
     /// Paper per-sample SLERP fraction (with `ki`: selects per-sample gains).
     pub kp: Option<f64>,
@@ -145,6 +145,8 @@ pub enum Preset {
     FixedWing,
     /// [`PiSlerpParams::hand_held`].
     HandHeld,
+    /// [`PiSlerpParams::consumer`].
+    Consumer,
     /// [`PiSlerpParams::paper`].
     Paper,
 }
@@ -260,6 +262,7 @@ impl EstimatorSpec {
         let mut p = match spec.preset {
             Some(Preset::Paper) => PiSlerpParams::paper(PAPER_DEFAULT_KP, PAPER_DEFAULT_KI),
             Some(Preset::HandHeld) => PiSlerpParams::hand_held(),
+            Some(Preset::Consumer) => PiSlerpParams::consumer(),
             Some(Preset::FixedWing | Preset::Improved) | None => PiSlerpParams::fixed_wing(),
         };
         match (spec.kp, spec.ki, spec.tau_s, spec.bias_tau_s) {

@@ -58,7 +58,8 @@ pub(super) fn adapted_gains<R: Real>(
         }
         _ => R::ZERO,
     };
-    let speed_up = R::ONE + persistent;
+    // Clamped at `tau / dt`: the sampled loop's stability (`Gains::TimeConstants`).
+    let speed_up = (R::ONE + persistent).min(k.max_speed_up);
     let kp = k.kp * (speed_up + rate2.sqrt() * k.inv_rate_gain_ref_s);
     (kp.min(R::ONE), k.k_bias * speed_up * speed_up)
 }

@@ -35,8 +35,22 @@ pub enum Gains {
         /// Correction time constant, s (> 0). Longer: smoother, trusts the gyro longer; shorter:
         /// follows the accelerometer/magnetometer (and their errors) more closely.
         tau_s: f64,
-        /// Bias-estimation time constant, s (> 0, at least a few `tau_s` for a well-damped loop),
+        /// Bias-estimation time constant, s, at least `tau_s` (checked when the filter is built),
         /// or infinity for no bias estimation.
+        ///
+        /// **Stability.** The error `e` obeys `e'' + e'/tau + e/(tau tau_b) = 0`, damping ratio
+        /// `zeta = sqrt(tau_b / tau) / 2`. Below `tau_b = tau` (`zeta < 0.5`, 16 % overshoot)
+        /// the integral runs faster than the proportional loop it sits in: the bias estimate
+        /// overshoots, the error it leaves is what the error-dependent speed-up
+        /// (`error_gain_ref_deg`) answers by speeding the loop up further, and the loop rings
+        /// into a runaway (measured on a consumer stream with `tau_s` 150 and `bias_tau_s` 100:
+        /// 73 deg total RMSE). So `bias_tau_s < tau_s` is a `ConfigError` naming both keys. The
+        /// speed-ups keep the condition: the rate gain shortens only `tau` (damping grows), the
+        /// error gain shortens both by the same factor (damping kept). Sampled at the correction
+        /// interval `T`, the loop is `z^2 - (2 - kp - kb) z + (1 - kp)` with `kb = T^2 s^2 / (tau
+        /// tau_b)` at speed-up `s`; it is stable for `kb < 4 - 2 kp` (Jury), which the clamp of
+        /// the error speed-up at `s <= tau / T` (`adaptive_gain.rs`: `kp <= 1 - 1/e`,
+        /// `kb <= tau / tau_b <= 1`) guarantees.
         bias_tau_s: f64,
     },
 }
@@ -381,6 +395,17 @@ impl PiSlerpParams {
         }
     }
 
+    /// The consumer-sensor set: the fixed-wing set with a correction time constant of 20 s and
+    /// an integral of 40 s, for a consumer 9-axis part (gyro bias of tenths of a degree per
+    /// second, percent scale errors, a hard iron of thousands of nT). Chosen on the tuning half
+    /// of the flight family's consumer flights (`configs/sweeps/family.md`); with these sensors
+    /// the default's 150 s lets the gyro's errors grow for too long (family median 9.2 against
+    /// 3.3 deg), and with Table 1 sensors this set follows the accelerometer's errors (median 1.2
+    /// against 0.5 deg).
+    pub fn consumer() -> Self {
+        Self { gains: Gains::TimeConstants { tau_s: 20.0, bias_tau_s: 40.0 }, ..Self::fixed_wing() }
+    }
+
     /// The paper's filter, every improvement off: per-sample gains `kp`, `ki`, field-first
     /// construction, centripetal correction along body x, small-rotation gyro step, the 0.8-1.2 g
     /// gate, no magnetometer gate, no rest detection, no bias limit, a correction at every sample.
@@ -413,13 +438,24 @@ impl PiSlerpParams {
             Gains::PerSample { kp, ki } => {
                 in_range("kp", kp, 0.0, 1.0, "a SLERP fraction in [0, 1]")?;
                 in_range("ki", ki, 0.0, 0.999, "an integral gain in [0, 1)")?;
+                // The loop's stability condition (see `stability` below) per sample: `ki` is
+                // `dt^2 / (tau tau_b)` and `kp` about `dt / tau`, so `tau_b >= tau` is
+                // `ki <= kp^2`.
+                if ki > kp * kp * (1.0 + 1e-9) {
+                    return Err(ConfigError {
+                        name: "ki",
+                        expected: "ki <= kp^2 (kp and ki together: an integral faster than the proportional loop it sits in makes the loop ring and run away)",
+                        got: ki,
+                    });
+                }
             }
             Gains::TimeConstants { tau_s, bias_tau_s } => {
                 positive("tau_s", tau_s)?;
-                if !(bias_tau_s > 0.0) {
+                // Stability: `bias_tau_s >= tau_s` (NaN fails too; infinity: no integral).
+                if !(bias_tau_s >= tau_s) {
                     return Err(ConfigError {
                         name: "bias_tau_s",
-                        expected: "a value > 0 (inf: no bias)",
+                        expected: "bias_tau_s >= tau_s (tau_s and bias_tau_s together: an integral faster than the proportional loop it sits in makes the loop ring and run away; inf: no bias)",
                         got: bias_tau_s,
                     });
                 }
@@ -577,6 +613,9 @@ pub(crate) struct Coefficients<R> {
     pub inv_rate_gain_ref_s: R,
     /// `(1 / error_gain_ref` in 1/rad, the error low-pass's step fraction); `None`: off.
     pub error_gain: Option<(R, R)>,
+    /// Largest speed-up of the error gain, `tau / dt` for these coefficients' `dt` (the loop's
+    /// discrete stability, [`Gains::TimeConstants`]); infinity for per-sample gains.
+    pub max_speed_up: R,
     /// `error_gain_max_rate_deg_s` squared, (rad/s)^2.
     pub error_gain_max_rate2: R,
     /// Step fraction of the magnetometer-bias loop (`None`: off).
@@ -654,6 +693,10 @@ impl<R: Real> Coefficients<R> {
             ),
             error_gain: p.error_gain_ref_deg.map(|e| {
                 (R::from_f64(1.0 / e.to_radians()), R::from_f64(low_pass_fraction(dt_s, p.error_gain_tau_s)))
+            }),
+            max_speed_up: R::from_f64(match p.gains {
+                Gains::TimeConstants { tau_s, .. } => (tau_s / dt_s).max(1.0),
+                Gains::PerSample { .. } => f64::INFINITY,
             }),
             inv_rate_gain_ref_s: R::from_f64(p.rate_gain_ref_deg_s.map_or(0.0, |w| 1.0 / w.to_radians())),
             max_bias_rad_s: R::from_f64(p.max_bias_deg_s.map_or(f64::INFINITY, f64::to_radians)),
