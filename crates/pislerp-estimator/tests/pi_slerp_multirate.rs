@@ -44,6 +44,7 @@ fn every_sample_params() -> PiSlerpParams {
             solve_interval_s: 1.0,
         }),
         max_bias_deg_s: Some(5.0),
+        heading_tau_s: None,
         acc_lowpass_tau_s: Some(3.0),
         acc_bias_tau_s: Some(200.0),
         max_dt_s: 0.5,

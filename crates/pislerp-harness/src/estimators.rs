@@ -117,6 +117,8 @@ pub struct PiSlerpSpec {
     pub acc_bias_tau_s: Option<f64>,
     /// Bias limit, deg/s; 0 for none.
     pub max_bias_deg_s: Option<f64>,
+    /// Heading correction time constant, s; 0 for the tilt's.
+    pub heading_tau_s: Option<f64>,
     /// Rotation rate at which the correction runs twice as fast, deg/s; 0 for none.
     pub rate_gain_ref_deg_s: Option<f64>,
     /// Persistent error at which the correction runs twice as fast, deg; 0 for none.
@@ -359,6 +361,7 @@ impl EstimatorSpec {
         set_zero_off(&mut p.acc_lowpass_tau_s, spec.acc_lowpass_tau_s);
         set_zero_off(&mut p.acc_bias_tau_s, spec.acc_bias_tau_s);
         set_zero_off(&mut p.max_bias_deg_s, spec.max_bias_deg_s);
+        set_zero_off(&mut p.heading_tau_s, spec.heading_tau_s);
         set_zero_off(&mut p.mag_bias_tau_s, spec.mag_bias_tau_s);
         set_zero_off(&mut p.error_gain_ref_deg, spec.error_gain_ref_deg);
         if let Some(v) = spec.error_gain_tau_s {

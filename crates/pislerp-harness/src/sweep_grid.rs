@@ -68,6 +68,7 @@ pub fn valid_parameters(kind: &str) -> &'static [&'static str] {
             "acc_lowpass_tau_s",
             "acc_bias_tau_s",
             "max_bias_deg_s",
+            "heading_tau_s",
             "rate_gain_ref_deg_s",
             "error_gain_ref_deg",
             "error_gain_tau_s",

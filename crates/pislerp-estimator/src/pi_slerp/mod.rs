@@ -479,6 +479,12 @@ fn still<R: Real>(gyr: R::Vec3, acc: Option<R::Vec3>, airspeed_m_s: Option<R>, k
     still_gyro && still_acc && grounded
 }
 
+/// `v` with its z component (the earth's vertical: heading) multiplied by `f`.
+#[inline(always)]
+fn scale_z<V: Vector3>(v: V, f: V::Real) -> V {
+    V::new(v.x(), v.y(), v.z() * f)
+}
+
 /// Whether the sample's airspeed says the vehicle flies: above `RestDetection::max_airspeed_m_s`
 /// (no airspeed, or a non-finite one: `false`).
 #[inline(always)]
@@ -797,12 +803,14 @@ impl<R: Real> PiSlerp<R> {
             // Rate- and error-dependent correction (improvements, `adaptive_gain.rs`).
             adapted_gains(&mut self.state, e_ned, gyr, motion.is_some(), k)
         };
-        let mut c = self.state.bias_correction_rad_s + r.rotate_to_body(e_ned) * k_bias;
+        // The heading part (earth z) with its own time constant (`heading_tau_s`).
+        let h = if at_rest { R::ONE } else { k.heading_ratio };
+        let mut c = self.state.bias_correction_rad_s + r.rotate_to_body(scale_z(e_ned, h * h)) * k_bias;
         if at_rest {
             c = c + (-gyr - c) * k.k_bias_rest;
         }
         self.state.bias_correction_rad_s = limit_length(c, k.max_bias_rad_s);
-        let q = exp(e_ned * kp) * q_pred;
+        let q = exp(scale_z(e_ned, h) * kp) * q_pred;
         self.state.attitude = pislerp_quat::try_normalize(q).unwrap_or(q_pred);
         self.status = status;
     }

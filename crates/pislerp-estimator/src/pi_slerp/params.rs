@@ -304,6 +304,17 @@ pub struct PiSlerpParams {
     /// hard-iron sphere fit leaves (a fit needs readings spread over a sphere; level flight gives
     /// a circle).
     pub mag_bias_tau_s: Option<f64>,
+    /// Heading correction time constant, s (default: none, the heading corrects with `tau_s` like
+    /// the tilt; paper: none). The correction's earth-frame error is split into its tilt part
+    /// (about the horizontal axes, from the accelerometer) and its heading part (about the
+    /// vertical, from the magnetometer); with this set the heading part corrects with this time
+    /// constant instead of `tau_s` (and its integral with `bias_tau_s` scaled alike, so the
+    /// heading loop has the tilt loop's damping). A gyro whose heading drift is slower than the
+    /// magnetometer's calibration errors (hard and soft iron left by the calibration: a 400 nT
+    /// offset is a degree of heading under a 20 uT horizontal field) wants a longer heading time
+    /// constant than its tilt's, as VQF separates `tauAcc` and `tauMag`. The rate- and
+    /// error-dependent speed-ups scale both parts alike; at rest both correct with the rest's.
+    pub heading_tau_s: Option<f64>,
     /// Largest bias correction, deg/s (default 5; paper: none). Anti-windup: the integral cannot
     /// run away during a long magnetic disturbance.
     pub max_bias_deg_s: Option<f64>,
@@ -360,6 +371,7 @@ impl Default for PiSlerpParams {
             rest: Some(RestDetection::default()),
             hard_iron: Some(HardIron::default()),
             max_bias_deg_s: Some(5.0),
+            heading_tau_s: None,
             rate_gain_ref_deg_s: Some(20.0),
             error_gain_ref_deg: Some(2.0),
             error_gain_tau_s: 30.0,
@@ -395,15 +407,20 @@ impl PiSlerpParams {
         }
     }
 
-    /// The consumer-sensor set: the fixed-wing set with a correction time constant of 20 s and
-    /// an integral of 40 s, for a consumer 9-axis part (gyro bias of tenths of a degree per
-    /// second, percent scale errors, a hard iron of thousands of nT). Chosen on the tuning half
-    /// of the flight family's consumer flights (`configs/sweeps/family.md`); with these sensors
-    /// the default's 150 s lets the gyro's errors grow for too long (family median 9.2 against
-    /// 3.3 deg), and with Table 1 sensors this set follows the accelerometer's errors (median 1.2
-    /// against 0.5 deg).
+    /// The consumer-sensor set: the fixed-wing set with a correction time constant of 30 s, an
+    /// integral of 60 s and a heading time constant of 10 s ([`heading_tau_s`](Self::heading_tau_s)),
+    /// for a consumer 9-axis part after a rough calibration (gyro bias of tenths of a degree per
+    /// second, percent scale errors, a hard iron of thousands of nT). Chosen on the tuning half of
+    /// the flight family's consumer flights (`configs/sweeps/family.md`): with these sensors the
+    /// default's 150 s lets the gyro's errors grow for too long, and the gyro's heading drifts
+    /// faster than its tilt is disturbed; with Table 1 sensors this set follows the
+    /// magnetometer's and accelerometer's errors instead.
     pub fn consumer() -> Self {
-        Self { gains: Gains::TimeConstants { tau_s: 20.0, bias_tau_s: 40.0 }, ..Self::fixed_wing() }
+        Self {
+            gains: Gains::TimeConstants { tau_s: 30.0, bias_tau_s: 60.0 },
+            heading_tau_s: Some(10.0),
+            ..Self::fixed_wing()
+        }
     }
 
     /// The paper's filter, every improvement off: per-sample gains `kp`, `ki`, field-first
@@ -423,6 +440,7 @@ impl PiSlerpParams {
             acc_lowpass_tau_s: None,
             acc_bias_tau_s: None,
             max_bias_deg_s: None,
+            heading_tau_s: None,
             rate_gain_ref_deg_s: None,
             error_gain_ref_deg: None,
             mag_bias_tau_s: None,
@@ -521,6 +539,9 @@ impl PiSlerpParams {
         if let Some(t) = self.mag_bias_tau_s {
             positive("mag_bias_tau_s", t)?;
         }
+        if let Some(t) = self.heading_tau_s {
+            positive("heading_tau_s", t)?;
+        }
         if let Some(w) = self.rate_gain_ref_deg_s {
             positive("rate_gain_ref_deg_s", w)?;
         }
@@ -613,6 +634,9 @@ pub(crate) struct Coefficients<R> {
     pub inv_rate_gain_ref_s: R,
     /// `(1 / error_gain_ref` in 1/rad, the error low-pass's step fraction); `None`: off.
     pub error_gain: Option<(R, R)>,
+    /// `tau_s / heading_tau_s`: the heading part's fraction of the tilt's (1: the same; the
+    /// integral's is its square).
+    pub heading_ratio: R,
     /// Largest speed-up of the error gain, `tau / dt` for these coefficients' `dt` (the loop's
     /// discrete stability, [`Gains::TimeConstants`]); infinity for per-sample gains.
     pub max_speed_up: R,
@@ -693,6 +717,10 @@ impl<R: Real> Coefficients<R> {
             ),
             error_gain: p.error_gain_ref_deg.map(|e| {
                 (R::from_f64(1.0 / e.to_radians()), R::from_f64(low_pass_fraction(dt_s, p.error_gain_tau_s)))
+            }),
+            heading_ratio: R::from_f64(match (p.gains, p.heading_tau_s) {
+                (Gains::TimeConstants { tau_s, .. }, Some(h)) => tau_s / h,
+                _ => 1.0,
             }),
             max_speed_up: R::from_f64(match p.gains {
                 Gains::TimeConstants { tau_s, .. } => (tau_s / dt_s).max(1.0),
