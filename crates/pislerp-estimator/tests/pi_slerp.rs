@@ -33,6 +33,8 @@ fn integral_removes_a_constant_gyro_bias() {
         acc_bias_tau_s: None,
         mag_bias_tau_s: None,
         error_gain_ref_deg: None,
+        // The rate gain reads the bias as rotation: off, so the steady error below is `|b| tau`.
+        rate_gain_ref_deg_s: None,
         ..PiSlerpParams::default()
     };
     let mut f = PiSlerp::<f64>::new(params, 1.0 / 60.0, given(q0)).unwrap();

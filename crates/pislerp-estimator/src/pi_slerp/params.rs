@@ -227,10 +227,11 @@ impl Default for RestDetection {
 /// paper's [`Gains::PerSample`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PiSlerpParams {
-    /// Gains (default: time constants, `tau_s` 150 s, `bias_tau_s` 300 s, with the rate-dependent
-    /// speed-up of `rate_gain_ref_deg_s`: chosen by the sweep recorded in
-    /// `configs/sweeps/pi-slerp-rate-gain.md`, for the paper's sensor class; a consumer-grade
-    /// gyro with degree-per-second biases and percent scale errors wants `tau_s` 5-20 s).
+    /// Gains (default: time constants, `tau_s` 300 s, `bias_tau_s` 600 s, with the rate-dependent
+    /// speed-up of `rate_gain_ref_deg_s`: chosen on the tuning half of the flight family's
+    /// Table 1 flights, `configs/sweeps/family.md`, for the paper's sensor class; the hand-held
+    /// set keeps 150 s and 300 s, chosen on BROAD; a consumer-grade gyro with tenths of a degree
+    /// per second of bias and percent scale errors wants 30 s, [`PiSlerpParams::consumer`]).
     pub gains: Gains,
     /// Construction order of the accelerometer/magnetometer attitude (default: gravity first).
     pub construction: Construction,
@@ -274,8 +275,9 @@ pub struct PiSlerpParams {
     /// vehicle's rotations (in straight flight the two are indistinguishable and the estimate
     /// holds). The estimate is limited to 1 m/s^2.
     pub acc_bias_tau_s: Option<f64>,
-    /// Rotation rate at which the correction runs twice as fast, deg/s (default 20, from the sweep
-    /// in `configs/sweeps/pi-slerp-rate-gain.md`; paper: none, the gain does not depend on the
+    /// Rotation rate at which the correction runs twice as fast, deg/s (default 10, from the
+    /// flight family, `configs/sweeps/family.md`; 20 in the hand-held and consumer sets, from
+    /// `configs/sweeps/pi-slerp-rate-gain.md`; paper: none, the gain does not depend on the
     /// motion). The proportional fraction of each
     /// step is `kp (1 + |omega| / rate_gain_ref)`: the gyro's scale-factor and misalignment errors
     /// grow the attitude error in proportion to the rotation rate, so the correction that keeps
@@ -283,7 +285,10 @@ pub struct PiSlerpParams {
     /// accelerations the centripetal model cannot know (turbulence).
     pub rate_gain_ref_deg_s: Option<f64>,
     /// Persistent error at which the correction runs twice as fast, deg (default 2, from the
-    /// sweep in `configs/sweeps/pi-slerp-adaptive-gain.md`; paper: none). The loop runs
+    /// sweep in `configs/sweeps/pi-slerp-adaptive-gain.md` and the flight family,
+    /// `configs/sweeps/family.md`: without it the fixed-wing set does slightly better with Table 1
+    /// sensors, worst tuning flight 1.05 against 1.17 deg, but runs to 100 deg and more with
+    /// consumer sensors, where a gyro's errors outrun the 300 s loop; paper: none). The loop runs
     /// `1 + (|e_lp| / error_gain_ref)^2` times faster, `e_lp` the error low-passed with
     /// `error_gain_tau_s` (`adaptive_gain.rs`): a gyro whose errors outrun the slow correction
     /// makes the filter faster; turbulence, whose errors average out, does not.
@@ -359,7 +364,7 @@ pub struct PiSlerpParams {
 impl Default for PiSlerpParams {
     fn default() -> Self {
         Self {
-            gains: Gains::TimeConstants { tau_s: 150.0, bias_tau_s: 300.0 },
+            gains: Gains::TimeConstants { tau_s: 300.0, bias_tau_s: 600.0 },
             construction: Construction::GravityFirst,
             centripetal: CentripetalModel::FlowAngles,
             alpha_estimation_tau_s: Some(30.0),
@@ -372,7 +377,7 @@ impl Default for PiSlerpParams {
             hard_iron: Some(HardIron::default()),
             max_bias_deg_s: Some(5.0),
             heading_tau_s: None,
-            rate_gain_ref_deg_s: Some(20.0),
+            rate_gain_ref_deg_s: Some(10.0),
             error_gain_ref_deg: Some(2.0),
             error_gain_tau_s: 30.0,
             error_gain_max_rate_deg_s: 5.0,
@@ -395,20 +400,25 @@ impl PiSlerpParams {
     }
 
     /// The hand-held set (a sensor carried, or on a desk or a ground vehicle without a pitot):
-    /// the defaults with rest detected from the gyro and accelerometer alone when a sample has no
+    /// `tau_s` 150 s, `bias_tau_s` 300 s, the rate gain at 20 deg/s and the error gain at 2 deg
+    /// (the defaults before the flight family), otherwise the defaults, with rest detected from the gyro and accelerometer alone when a sample has no
     /// airspeed ([`RestDetection::needs_airspeed`] `false`). Chosen with BROAD's trials
     /// (`configs/sweeps/broad-race.md`). On a fixed-wing stream without an airspeed it declares
     /// rest in calm, straight cruise and learns the slow turn rate there as gyro bias: use the
     /// fixed-wing set there.
     pub fn hand_held() -> Self {
         Self {
+            gains: Gains::TimeConstants { tau_s: 150.0, bias_tau_s: 300.0 },
+            rate_gain_ref_deg_s: Some(20.0),
+            error_gain_ref_deg: Some(2.0),
             rest: Some(RestDetection { needs_airspeed: false, ..RestDetection::default() }),
             ..Self::default()
         }
     }
 
     /// The consumer-sensor set: the fixed-wing set with a correction time constant of 30 s, an
-    /// integral of 60 s and a heading time constant of 10 s ([`heading_tau_s`](Self::heading_tau_s)),
+    /// integral of 60 s, a heading time constant of 10 s, the rate gain at 20 deg/s and the
+    /// error gain at 2 deg ([`heading_tau_s`](Self::heading_tau_s)),
     /// for a consumer 9-axis part after a rough calibration (gyro bias of tenths of a degree per
     /// second, percent scale errors, a hard iron of thousands of nT). Chosen on the tuning half of
     /// the flight family's consumer flights (`configs/sweeps/family.md`): with these sensors the
@@ -419,6 +429,8 @@ impl PiSlerpParams {
         Self {
             gains: Gains::TimeConstants { tau_s: 30.0, bias_tau_s: 60.0 },
             heading_tau_s: Some(10.0),
+            rate_gain_ref_deg_s: Some(20.0),
+            error_gain_ref_deg: Some(2.0),
             ..Self::fixed_wing()
         }
     }
