@@ -460,7 +460,7 @@ mod tests {
         assert_eq!(l.estimators[1].label(), "pi-slerp-paper");
         let EstimatorSpec::PiSlerp(s) = &l.estimators[0] else { panic!() };
         let p = EstimatorSpec::pi_slerp_params(s);
-        assert_eq!(p.gains, Gains::TimeConstants { tau_s: 3.0, bias_tau_s: 300.0 });
+        assert_eq!(p.gains, Gains::TimeConstants { tau_s: 3.0, bias_tau_s: 600.0 });
         assert_eq!(p.construction, Construction::FieldFirst);
         let EstimatorSpec::PiSlerp(s) = &l.estimators[1] else { panic!() };
         assert_eq!(

@@ -124,7 +124,7 @@ fn scores_are_those_of_broad_and_run() {
     std::fs::write(
         &grid,
         format!(
-            "[data]\nrun_configs = [{smoke:?}]\n[estimator]\nname = \"pi-slerp\"\n[grid]\ntau_s = [150]\n"
+            "[data]\nrun_configs = [{smoke:?}]\n[estimator]\nname = \"pi-slerp\"\n[grid]\ntau_s = [300]\n"
         ),
     )
     .unwrap();
@@ -136,7 +136,7 @@ fn scores_are_those_of_broad_and_run() {
         .as_f64()
         .unwrap();
     let s = json(&dir.path().join("f/summary.json"));
-    assert_eq!(s["best"]["trials"]["smoke"].as_f64().unwrap(), run, "tau_s 150 is pi-slerp's default");
+    assert_eq!(s["best"]["trials"]["smoke"].as_f64().unwrap(), run, "tau_s 300 is pi-slerp's default");
 }
 
 #[test]
