@@ -209,6 +209,25 @@ impl Autopilot {
         }
     }
 
+    /// Bumpless transfer at lift-off: preset the altitude and airspeed integrators so that, with
+    /// no altitude or airspeed error, the pitch command equals `pitch_rad` (given the pitch
+    /// feed-forward `pitch_ff_rad`) and the throttle equals `throttle` (given `throttle_ff`).
+    pub fn preset_longitudinal(
+        &mut self,
+        pitch_rad: f64,
+        pitch_ff_rad: f64,
+        throttle: f64,
+        throttle_ff: f64,
+    ) {
+        let k = &self.gains;
+        if k.alt_ki != 0.0 {
+            self.i_alt = (pitch_rad - pitch_ff_rad) / k.alt_ki;
+        }
+        if k.airspeed_ki != 0.0 {
+            self.i_speed = (throttle - throttle_ff) / k.airspeed_ki;
+        }
+    }
+
     /// Forget the course integrator (at a change of lateral mode).
     pub fn reset_course(&mut self) {
         self.i_course = 0.0;

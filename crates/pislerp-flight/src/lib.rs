@@ -33,17 +33,23 @@
 //! [`FlightPlan::decimal_year`].
 
 pub mod aerosonde;
+pub mod airframes;
 pub mod autopilot;
 pub mod dynamics;
 pub mod earth;
+pub mod engine;
 pub mod error;
+pub mod ground;
 pub mod plan;
+mod plan_ground;
 pub mod sample;
 pub mod simulate;
 pub mod trim;
 pub mod wind;
 pub mod xplane;
 
+pub use airframes::AircraftModel;
+pub use engine::EngineConfig;
 pub use error::{ConfigError, FlightError, XPlaneError};
 pub use plan::{BUILTIN_NAMES, FlightPlan, PlanDate};
 pub use sample::{TruthSample, euler_rad, quat_from_euler_rad};

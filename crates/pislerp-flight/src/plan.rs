@@ -10,8 +10,9 @@
 
 use serde::Deserialize;
 
-use crate::aerosonde::AircraftParams;
+use crate::airframes::AircraftModel;
 use crate::earth::STANDARD_GRAVITY_M_S2;
+use crate::engine::EngineConfig;
 use crate::error::ConfigError;
 use crate::wind::TurbulenceIntensity;
 
@@ -83,26 +84,28 @@ pub struct Origin {
 }
 
 /// Initial flight state.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
 #[serde(deny_unknown_fields)]
 pub struct Start {
     /// True heading at t = 0 (deg, clockwise from north). Default 0.
     #[serde(default)]
     pub heading_deg: f64,
-    /// Airspeed at t = 0 (m/s), trimmed straight and level. Default 25. Autopilot gains are designed
-    /// at this airspeed.
-    #[serde(default = "default_airspeed")]
-    pub airspeed_m_s: f64,
+    /// Airspeed at t = 0 (m/s), trimmed straight and level. Default: the airframe's cruise speed
+    /// (25 m/s for the Aerosonde). Autopilot gains are designed at this airspeed, also for a plan
+    /// that starts on the ground (which starts at rest).
+    pub airspeed_m_s: Option<f64>,
 }
 
-impl Default for Start {
-    fn default() -> Self {
-        Self { heading_deg: 0.0, airspeed_m_s: default_airspeed() }
-    }
-}
-
-fn default_airspeed() -> f64 {
-    25.0
+/// `[aircraft]`: which airframe flies the plan.
+#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct AircraftConfig {
+    /// `aerosonde` (default), `trainer` or `fast` (see [`crate::airframes`]).
+    #[serde(default)]
+    pub model: AircraftModel,
+    /// Pitch attitude standing on the wheels (deg). Default 0 (tricycle undercarriage).
+    #[serde(default)]
+    pub ground_pitch_deg: f64,
 }
 
 /// Steady wind and turbulence.
@@ -135,9 +138,9 @@ pub struct Limits {
     /// (18.3 m/s for the Aerosonde: stall 15.25 m/s). In a turn of bank phi the limit is multiplied by
     /// `1/sqrt(cos phi)` (stall speed grows with the square root of the load factor).
     pub min_airspeed_m_s: Option<f64>,
-    /// Highest airspeed (m/s). Default 35.
-    #[serde(default = "default_max_airspeed")]
-    pub max_airspeed_m_s: f64,
+    /// Highest airspeed (m/s). Default: 35 for the Aerosonde, scaled with the cruise speed for the
+    /// other airframes (21 trainer, 56 fast).
+    pub max_airspeed_m_s: Option<f64>,
     /// Steepest climb or descent flight-path angle (deg). Default 12.
     #[serde(default = "default_max_climb")]
     pub max_climb_angle_deg: f64,
@@ -151,7 +154,7 @@ impl Default for Limits {
         Self {
             max_bank_deg: default_max_bank(),
             min_airspeed_m_s: None,
-            max_airspeed_m_s: default_max_airspeed(),
+            max_airspeed_m_s: None,
             max_climb_angle_deg: default_max_climb(),
             min_agl_m: default_min_agl(),
         }
@@ -160,9 +163,6 @@ impl Default for Limits {
 
 fn default_max_bank() -> f64 {
     50.0
-}
-fn default_max_airspeed() -> f64 {
-    35.0
 }
 fn default_max_climb() -> f64 {
     12.0
@@ -220,9 +220,31 @@ pub enum SegmentKind {
     /// Ramp the airspeed command to `airspeed_m_s` at `accel_m_s2` (default 0.5). Ends when the ramp
     /// reaches the target, or after `duration_s`.
     SpeedChange,
-    /// Vehicle at rest on the ground, level, at the start heading: zero rates, specific force
-    /// (0, 0, -g). Only allowed as the sole kind of a plan (there is no ground-roll model).
+    /// Alternating level turns at `bank_deg` (signed: the first turn's direction), each of
+    /// `heading_change_deg` of course change (default 90), rolling from one bank straight into the
+    /// other. Ends after `turns` turns or `duration_s`.
+    STurns,
+    /// Vehicle at rest on the ground, level, at the start heading, engine off: zero rates, specific
+    /// force (0, 0, -g). Only allowed as the sole kind of a plan (for sensor statistics; a flight
+    /// with ground phases uses `ground_idle`).
     Parked,
+    /// On the ground at rest with the engine at idle for `duration_s` (required); a rolling aircraft
+    /// brakes to a stop first. Allowed before a `takeoff` and after a `landing`.
+    GroundIdle,
+    /// Taxi on the ground at `speed_m_s` (default 3) for `duration_s` (required), steering to
+    /// `course_deg` (default: hold the course) at no more than `turn_rate_deg_s` (magnitude, default
+    /// 20). Allowed where `ground_idle` is.
+    Taxi,
+    /// Take-off along the current heading: roll accelerating at the take-off throttle, rotation at
+    /// `rotation_airspeed_m_s` (default 1.15 x the 1-g stall speed) to lift-off, then climb-out
+    /// under the autopilot at `climb_rate_m_s` (default 0.1 x the cruise airspeed) and airspeed
+    /// `airspeed_m_s` (default the start airspeed) to `alt_m` (required). Ends as `climb`.
+    Takeoff,
+    /// Landing: approach on the current course (or `course_deg`) at `airspeed_m_s` (default 1.3 x the
+    /// 1-g stall speed) descending on a `glide_slope_deg` (default 4) path, flare from
+    /// `flare_height_m` (default 3) above the ground, touchdown, roll-out braking to a stop with the
+    /// engine at idle. Ends at the stop.
+    Landing,
 }
 
 /// One `[[segment]]` of a plan. Keys not used by `kind` are rejected at build time.
@@ -261,6 +283,14 @@ pub struct Segment {
     pub loops: Option<f64>,
     /// Airspeed ramp rate of a speed change (m/s^2). Default 0.5.
     pub accel_m_s2: Option<f64>,
+    /// Taxi ground speed (m/s). Default 3.
+    pub speed_m_s: Option<f64>,
+    /// Take-off rotation airspeed (m/s).
+    pub rotation_airspeed_m_s: Option<f64>,
+    /// Landing approach path angle (deg, positive down).
+    pub glide_slope_deg: Option<f64>,
+    /// Landing flare height above the ground (m).
+    pub flare_height_m: Option<f64>,
 }
 
 /// A flight plan (see the module docs). Build with [`FlightPlan::from_toml_str`] or
@@ -314,6 +344,12 @@ pub struct FlightPlan {
     /// Envelope limits.
     #[serde(default)]
     pub limits: Limits,
+    /// Airframe.
+    #[serde(default)]
+    pub aircraft: AircraftConfig,
+    /// Engine vibration on the IMU.
+    #[serde(default)]
+    pub engine: EngineConfig,
     /// Segments, flown in order.
     #[serde(rename = "segment", default)]
     pub segments: Vec<Segment>,
@@ -352,6 +388,23 @@ pub(crate) enum Lateral {
     Orbit(f64, f64),
     /// Figure eight of radius (m), first direction sign.
     FigureEight(f64, f64),
+    /// S-turns: bank (rad, signed: first turn) and course change per turn (rad).
+    STurns(f64, f64),
+}
+
+/// Where a resolved leg is flown.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Phase {
+    /// In the air, under the autopilot.
+    Air,
+    /// On the ground at rest, engine at idle.
+    GroundIdle,
+    /// Taxiing: ground speed (m/s), course (rad, or hold), steering rate limit (rad/s).
+    Taxi { speed_m_s: f64, course_rad: Option<f64>, turn_rate_max_rad_s: f64 },
+    /// Take-off roll from the ground, then the climb-out of the leg's altitude and airspeed.
+    Takeoff { rotation_airspeed_m_s: f64 },
+    /// Approach of the leg's descent rate and airspeed, flare from this height (m), roll-out.
+    Landing { flare_height_m: f64 },
 }
 
 /// How a resolved leg ends.
@@ -365,6 +418,8 @@ pub(crate) enum End {
     AirspeedCommand,
     /// After this much accumulated course change (rad); nominal time (s) for the timeout.
     CourseChange(f64, f64),
+    /// When the aircraft has stopped on the ground after a landing.
+    Stopped,
 }
 
 /// A segment resolved into autopilot modes, SI units.
@@ -382,6 +437,7 @@ pub(crate) struct Leg {
     pub airspeed_target_m_s: f64,
     pub airspeed_rate_m_s2: f64,
     pub end: End,
+    pub phase: Phase,
 }
 
 /// Altitude-change rate used when a level segment asks for a new `alt_m` (m/s).
@@ -431,9 +487,28 @@ impl FlightPlan {
 
     /// Minimum straight-flight airspeed (m/s): the configured one or 1.2 x the 1-g stall speed.
     pub fn min_airspeed_m_s(&self) -> f64 {
-        self.limits.min_airspeed_m_s.unwrap_or_else(|| {
-            1.2 * AircraftParams::aerosonde().stall_speed_m_s(1.0, self.gravity_at_origin_m_s2())
-        })
+        self.limits.min_airspeed_m_s.unwrap_or_else(|| 1.2 * self.stall_speed_m_s())
+    }
+
+    /// The airframe's 1-g stall speed at the origin's gravity (m/s).
+    pub fn stall_speed_m_s(&self) -> f64 {
+        self.aircraft.model.params().stall_speed_m_s(1.0, self.gravity_at_origin_m_s2())
+    }
+
+    /// Highest airspeed (m/s): `limits.max_airspeed_m_s` or the airframe's default.
+    pub fn max_airspeed_m_s(&self) -> f64 {
+        self.limits.max_airspeed_m_s.unwrap_or_else(|| self.aircraft.model.default_max_airspeed_m_s())
+    }
+
+    /// The start airspeed (m/s): `start.airspeed_m_s` or the airframe's cruise speed.
+    pub fn start_airspeed_m_s(&self) -> f64 {
+        self.start.airspeed_m_s.unwrap_or_else(|| self.aircraft.model.cruise_airspeed_m_s())
+    }
+
+    /// True when the first segment is flown on the ground (`ground_idle`, `taxi`, `takeoff`): the
+    /// flight starts at rest on the ground.
+    pub fn starts_on_ground(&self) -> bool {
+        self.segments.first().is_some_and(|s| s.kind.on_ground())
     }
 
     /// Check everything that can be checked before flying.
@@ -498,7 +573,8 @@ impl FlightPlan {
             return Err(inv("limits.max_climb_angle_deg", "must be in (0, 45) deg"));
         }
         let v_min = self.min_airspeed_m_s();
-        if !(v_min > 0.0 && v_min < l.max_airspeed_m_s && l.max_airspeed_m_s.is_finite()) {
+        let v_max = self.max_airspeed_m_s();
+        if !(v_min > 0.0 && v_min < v_max && v_max.is_finite()) {
             return Err(inv("limits", "need 0 < min_airspeed_m_s < max_airspeed_m_s"));
         }
         if !l.min_agl_m.is_finite() {
@@ -513,36 +589,136 @@ impl FlightPlan {
             return Err(seg_err(
                 i,
                 &self.segments[i],
-                "`parked` must be the only kind in a plan (no ground-roll model)",
+                "`parked` must be the only kind in a plan (a stop within a flight is `ground_idle`)",
             ));
         }
         if parked == 0 {
-            let va = self.start.airspeed_m_s;
-            if !(va.is_finite() && va >= v_min && va <= l.max_airspeed_m_s) {
+            let va = self.start_airspeed_m_s();
+            if !(va.is_finite() && va >= v_min && va <= v_max) {
                 return Err(inv(
                     "start.airspeed_m_s",
-                    &format!("{va} m/s outside the envelope [{v_min:.1}, {:.1}] m/s", l.max_airspeed_m_s),
+                    &format!("{va} m/s outside the envelope [{v_min:.1}, {v_max:.1}] m/s"),
                 ));
             }
         }
-        let g = self.gravity_at_origin_m_s2();
-        let wind_h = (self.wind.north_m_s.powi(2) + self.wind.east_m_s.powi(2)).sqrt();
+        if let Err((key, reason)) = self.engine.check() {
+            return Err(inv(key, reason));
+        }
+        let gp = self.aircraft.ground_pitch_deg;
+        if !(gp.is_finite() && (-5.0..=15.0).contains(&gp)) {
+            return Err(inv("aircraft.ground_pitch_deg", "must be a number in [-5, 15] deg"));
+        }
+        let mut on_ground = self.starts_on_ground();
+        if on_ground && self.origin.ground_alt_m.is_some_and(|g| g != self.origin.alt_m) {
+            return Err(inv(
+                "origin.alt_m",
+                "the plan starts with a ground segment, so it starts on the ground: origin.alt_m must equal \
+                 origin.ground_alt_m (or leave ground_alt_m out)",
+            ));
+        }
+        let env = Envelope {
+            g: self.gravity_at_origin_m_s2(),
+            wind_h: (self.wind.north_m_s.powi(2) + self.wind.east_m_s.powi(2)).sqrt(),
+            v_min,
+            v_max,
+        };
         let mut legs = Vec::with_capacity(self.segments.len());
         let mut alt = self.origin.alt_m;
-        let mut va = self.start.airspeed_m_s;
+        let mut va = self.start_airspeed_m_s();
         for (i, s) in self.segments.iter().enumerate() {
-            let leg = resolve_segment(i, s, &mut alt, &mut va, self, g, wind_h, v_min)?;
-            legs.extend(leg);
+            check_segment_keys(i, s)?;
+            let kind = s.kind;
+            if kind == SegmentKind::Parked {
+                resolve_segment(i, s, &mut alt, &mut va, self, &env)?;
+                continue;
+            }
+            if kind.on_ground() && !on_ground {
+                return Err(seg_err(
+                    i,
+                    s,
+                    &format!(
+                        "`{}` needs the aircraft on the ground, but it is flying here (land first with a `landing`)",
+                        kind.name()
+                    ),
+                ));
+            }
+            if !kind.on_ground() && on_ground {
+                return Err(seg_err(
+                    i,
+                    s,
+                    &format!(
+                        "`{}` flies, but the aircraft is on the ground here (take off first with a `takeoff`)",
+                        kind.name()
+                    ),
+                ));
+            }
+            let leg = if kind.on_ground() || kind == SegmentKind::Landing {
+                crate::plan_ground::resolve_ground_segment(
+                    i,
+                    s,
+                    self,
+                    &env,
+                    &mut alt,
+                    &mut va,
+                    &mut on_ground,
+                )?
+            } else {
+                match resolve_segment(i, s, &mut alt, &mut va, self, &env)? {
+                    Some(l) => l,
+                    None => continue,
+                }
+            };
+            legs.push(leg);
         }
         Ok(legs)
     }
 }
 
-fn label_of(s: &Segment) -> String {
+/// Envelope figures the segment checks share.
+pub(crate) struct Envelope {
+    /// Gravity at the origin (m/s^2).
+    pub g: f64,
+    /// Horizontal steady wind speed (m/s).
+    pub wind_h: f64,
+    /// Lowest straight-flight airspeed (m/s).
+    pub v_min: f64,
+    /// Highest airspeed (m/s).
+    pub v_max: f64,
+}
+
+impl SegmentKind {
+    /// True for the kinds flown on the wheels from their start: `ground_idle`, `taxi`, `takeoff`.
+    pub fn on_ground(self) -> bool {
+        matches!(self, Self::GroundIdle | Self::Taxi | Self::Takeoff)
+    }
+
+    /// The kind as written in a plan.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::StraightAndLevel => "straight_and_level",
+            Self::Turn => "turn",
+            Self::Climb => "climb",
+            Self::Descent => "descent",
+            Self::ClimbingTurn => "climbing_turn",
+            Self::DescendingTurn => "descending_turn",
+            Self::Orbit => "orbit",
+            Self::FigureEight => "figure_eight",
+            Self::SpeedChange => "speed_change",
+            Self::STurns => "s_turns",
+            Self::Parked => "parked",
+            Self::GroundIdle => "ground_idle",
+            Self::Taxi => "taxi",
+            Self::Takeoff => "takeoff",
+            Self::Landing => "landing",
+        }
+    }
+}
+
+pub(crate) fn label_of(s: &Segment) -> String {
     s.name.as_ref().map(|n| format!(" \"{n}\"")).unwrap_or_default()
 }
 
-fn seg_err(i: usize, s: &Segment, reason: &str) -> ConfigError {
+pub(crate) fn seg_err(i: usize, s: &Segment, reason: &str) -> ConfigError {
     ConfigError::Segment { number: i + 1, label: label_of(s), reason: reason.to_string() }
 }
 
@@ -575,7 +751,11 @@ fn allowed_keys(kind: SegmentKind) -> &'static [&'static str] {
         Orbit => &["duration_s", "radius_m", "direction", "turns", "airspeed_m_s", "alt_m"],
         FigureEight => &["duration_s", "radius_m", "direction", "loops", "airspeed_m_s", "alt_m"],
         SpeedChange => &["duration_s", "airspeed_m_s", "accel_m_s2", "course_deg"],
-        Parked => &["duration_s"],
+        STurns => &["duration_s", "bank_deg", "heading_change_deg", "turns", "airspeed_m_s", "alt_m"],
+        Parked | GroundIdle => &["duration_s"],
+        Taxi => &["duration_s", "speed_m_s", "course_deg", "turn_rate_deg_s"],
+        Takeoff => &["alt_m", "climb_rate_m_s", "airspeed_m_s", "rotation_airspeed_m_s"],
+        Landing => &["airspeed_m_s", "glide_slope_deg", "flare_height_m", "course_deg"],
     }
 }
 
@@ -600,37 +780,45 @@ fn present_keys(s: &Segment) -> Vec<&'static str> {
     add("turns", s.turns.is_some());
     add("loops", s.loops.is_some());
     add("accel_m_s2", s.accel_m_s2.is_some());
+    add("speed_m_s", s.speed_m_s.is_some());
+    add("rotation_airspeed_m_s", s.rotation_airspeed_m_s.is_some());
+    add("glide_slope_deg", s.glide_slope_deg.is_some());
+    add("flare_height_m", s.flare_height_m.is_some());
     k
 }
 
-#[allow(clippy::too_many_arguments)]
+/// A key the segment's kind does not use is an error naming it.
+fn check_segment_keys(i: usize, s: &Segment) -> Result<(), ConfigError> {
+    for key in present_keys(s) {
+        if !allowed_keys(s.kind).contains(&key) {
+            return Err(seg_err(i, s, &format!("key `{key}` does not apply to kind `{}`", s.kind.name())));
+        }
+    }
+    Ok(())
+}
+
+/// `Some(x)` must be a finite positive number, else an error naming `key`.
+pub(crate) fn positive(i: usize, s: &Segment, key: &str, v: Option<f64>) -> Result<Option<f64>, ConfigError> {
+    match v {
+        Some(x) if !(x.is_finite() && x > 0.0) => {
+            Err(seg_err(i, s, &format!("`{key}` must be a positive number, got {x}")))
+        }
+        other => Ok(other),
+    }
+}
+
 fn resolve_segment(
     i: usize,
     s: &Segment,
     alt: &mut f64,
     va: &mut f64,
     plan: &FlightPlan,
-    g: f64,
-    wind_h: f64,
-    v_min: f64,
+    env: &Envelope,
 ) -> Result<Option<Leg>, ConfigError> {
     use SegmentKind::*;
     let err = |reason: String| seg_err(i, s, &reason);
-    for key in present_keys(s) {
-        if !allowed_keys(s.kind).contains(&key) {
-            return Err(
-                err(format!("key `{key}` does not apply to kind `{:?}`", s.kind).replace("Kind", "")),
-            );
-        }
-    }
-    let pos = |key: &str, v: Option<f64>| -> Result<Option<f64>, ConfigError> {
-        match v {
-            Some(x) if !(x.is_finite() && x > 0.0) => {
-                Err(err(format!("`{key}` must be a positive number, got {x}")))
-            }
-            other => Ok(other),
-        }
-    };
+    let (g, wind_h, v_min) = (env.g, env.wind_h, env.v_min);
+    let pos = |key: &str, v: Option<f64>| positive(i, s, key, v);
     let duration = pos("duration_s", s.duration_s)?;
     if s.kind == Parked {
         return match duration {
@@ -642,11 +830,11 @@ fn resolve_segment(
     let max_bank = lim.max_bank_deg.to_radians();
     // Airspeed command.
     if let Some(v) = s.airspeed_m_s
-        && !(v.is_finite() && v >= v_min && v <= lim.max_airspeed_m_s)
+        && !(v.is_finite() && v >= v_min && v <= env.v_max)
     {
         return Err(err(format!(
             "airspeed {v} m/s outside the envelope [{v_min:.1}, {:.1}] m/s (stall margin / max speed)",
-            lim.max_airspeed_m_s
+            env.v_max
         )));
     }
     let va_new = s.airspeed_m_s.unwrap_or(*va);
@@ -672,6 +860,14 @@ fn resolve_segment(
             (None, None) => return Err(err("a turn needs `bank_deg` or `turn_rate_deg_s`".into())),
             _ => return Err(err("bank / turn rate must be a non-zero finite number".into())),
         }
+    } else if s.kind == STurns {
+        let b = match s.bank_deg {
+            Some(b) if b.is_finite() && b != 0.0 => b.to_radians(),
+            Some(_) => return Err(err("`bank_deg` must be a non-zero finite number".into())),
+            None => return Err(err("`s_turns` needs `bank_deg` (signed: the first turn)".into())),
+        };
+        let per_turn = pos("heading_change_deg", s.heading_change_deg)?.unwrap_or(90.0).to_radians();
+        (Lateral::STurns(b, per_turn), b.abs())
     } else if matches!(s.kind, Orbit | FigureEight) {
         let r = pos("radius_m", s.radius_m)?.ok_or_else(|| err("needs `radius_m`".into()))?;
         let dir = s.direction.unwrap_or(Direction::Right).sign();
@@ -750,6 +946,19 @@ fn resolve_segment(
     }
     // End condition.
     let end = match (duration, s.kind) {
+        (Some(d), STurns) => {
+            if s.turns.is_some() {
+                return Err(err("give either `duration_s` or `turns`".into()));
+            }
+            End::Duration(d)
+        }
+        (None, STurns) => {
+            let n = pos("turns", s.turns)?.ok_or_else(|| err("needs `duration_s` or `turns`".into()))?;
+            let per_turn = s.heading_change_deg.unwrap_or(90.0).to_radians();
+            let h = n * per_turn;
+            let rate = g * bank_needed.tan() / va_high.max(1.0);
+            End::CourseChange(h, h / rate)
+        }
         (Some(d), _) => {
             if s.heading_change_deg.is_some() || s.turns.is_some() || s.loops.is_some() {
                 return Err(err(
@@ -793,6 +1002,7 @@ fn resolve_segment(
         airspeed_target_m_s: va_new,
         airspeed_rate_m_s2: accel,
         end,
+        phase: Phase::Air,
     }))
 }
 

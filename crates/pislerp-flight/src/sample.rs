@@ -42,6 +42,16 @@ pub struct TruthSample {
     pub lon_deg: f64,
     /// Height above the WGS84 ellipsoid (m).
     pub alt_m: f64,
+    /// Engine vibration on the accelerometer (m/s^2, body axes): an IMU-side signal that is *not*
+    /// part of [`Self::specific_force_body_m_s2`] or of the motion; a sensor simulation adds it to
+    /// the ideal reading. Zero unless the plan's `[engine]` sets a vibration (see [`crate::engine`]).
+    pub vibration_acc_m_s2: DVec3,
+    /// Engine vibration on the gyroscope (rad/s, body axes): as [`Self::vibration_acc_m_s2`], not
+    /// part of the attitude or the body rates.
+    pub vibration_gyro_rad_s: DVec3,
+    /// On the wheels (ground segments and a parked vehicle); false in the air (and for X-Plane
+    /// imports, which do not record it).
+    pub on_ground: bool,
 }
 
 /// `atan2(y, x)` through `atan` of the smaller-over-larger ratio plus the quadrant. glibc's `atan2`

@@ -19,11 +19,15 @@ use crate::aerosonde::{AirData, AircraftParams};
 use crate::autopilot::{Autopilot, Commands, Gains, Measured, wrap_pi};
 use crate::dynamics::{self, ACT, ALT, LAT, LON, OMEGA, QUAT, State, StepInputs, VEL};
 use crate::earth;
+use crate::engine::Engine;
 use crate::error::{ConfigError, FlightError};
+use crate::ground::Ground;
 use crate::plan::{End, FlightPlan, GravityModel, Lateral, Leg};
 use crate::sample::{TruthSample, euler_rad, quat_from_euler_rad};
 use crate::trim::{Trim, trim};
 use crate::wind::{TurbulenceIntensity, dryden_scales};
+
+mod ground_phase;
 
 /// Gain of the orbit-following course law `chi_c = gamma + lambda (pi/2 + atan(k (d - r)/r))`
 /// (B&M eq. 10.13).
@@ -106,6 +110,20 @@ struct Flight {
     aero: crate::aerosonde::AeroConstants,
     /// Held radii of curvature for the current step.
     radii_m: (f64, f64),
+    /// On the wheels: the kinematic ground model replaces the 6-DOF (see [`crate::ground`]).
+    pub(crate) ground: Option<Ground>,
+    /// The engine's shaft phase (vibration).
+    engine: Engine,
+    /// Pitch attitude on the wheels (rad).
+    pub(crate) ground_pitch_rad: f64,
+    /// Throttle of the take-off roll.
+    pub(crate) takeoff_throttle: f64,
+    /// The take-off rotation has begun.
+    pub(crate) rotating: bool,
+    /// The landing flare has begun.
+    flaring: bool,
+    /// Time the flare began (s).
+    flare_started_s: f64,
 }
 
 impl Simulation {
@@ -137,6 +155,9 @@ impl Simulation {
                 lat_deg: plan.origin.lat_deg,
                 lon_deg: plan.origin.lon_deg,
                 alt_m: plan.origin.alt_m,
+                vibration_acc_m_s2: DVec3::ZERO,
+                vibration_gyro_rad_s: DVec3::ZERO,
+                on_ground: true,
             };
             return Ok(Self {
                 inner: Inner::Parked(Box::new(s)),
@@ -146,8 +167,8 @@ impl Simulation {
                 done: false,
             });
         }
-        let p = AircraftParams::aerosonde();
-        let va0 = plan.start.airspeed_m_s;
+        let p = plan.aircraft.model.params();
+        let va0 = plan.start_airspeed_m_s();
         let trim0 =
             trim(&p, va0, 0.0, g0).filter(|t| t.throttle > 0.0 && t.throttle < 1.0).ok_or_else(|| {
                 ConfigError::Invalid {
@@ -155,13 +176,20 @@ impl Simulation {
                     reason: format!("no trim at {va0} m/s"),
                 }
             })?;
-        let gains = Gains::design(&p, &trim0, g0);
+        let mut gains = Gains::design(&p, &trim0, g0);
+        plan.aircraft.model.scale_turn_coordinator(&mut gains);
         let max_bank_rad = plan.limits.max_bank_deg.to_radians();
         let ap = Autopilot::new(gains, max_bank_rad, trim0.elevator_rad);
         let heading = plan.start.heading_deg.to_radians();
-        let q = quat_from_euler_rad(0.0, trim0.alpha_rad, heading);
-        let v_air_body = DVec3::new(va0 * trim0.alpha_rad.cos(), 0.0, va0 * trim0.alpha_rad.sin());
-        let vel = q * v_air_body + wind_ned;
+        let ground_pitch_rad = plan.aircraft.ground_pitch_deg.to_radians();
+        let on_ground = plan.starts_on_ground();
+        let (q, vel) = if on_ground {
+            (quat_from_euler_rad(0.0, ground_pitch_rad, heading), DVec3::ZERO)
+        } else {
+            let q = quat_from_euler_rad(0.0, trim0.alpha_rad, heading);
+            let v_air_body = DVec3::new(va0 * trim0.alpha_rad.cos(), 0.0, va0 * trim0.alpha_rad.sin());
+            (q, q * v_air_body + wind_ned)
+        };
         let mut x = [0.0; dynamics::N_STATE];
         x[LAT] = plan.origin.lat_deg.to_radians();
         x[LON] = plan.origin.lon_deg.to_radians();
@@ -169,10 +197,11 @@ impl Simulation {
         x[VEL..VEL + 3].copy_from_slice(&vel.to_array());
         x[QUAT..QUAT + 4].copy_from_slice(&[q.w, q.x, q.y, q.z]);
         x[ACT] = trim0.elevator_rad;
-        x[ACT + 3] = trim0.throttle;
+        x[ACT + 3] = if on_ground { 0.0 } else { trim0.throttle };
         let n_sub = (plan.internal_rate_hz / rate).ceil().max(1.0) as usize;
         let dt_out_s = 1.0 / rate;
-        let course0 = vel.y.atan2(vel.x);
+        let course0 = if on_ground { heading } else { vel.y.atan2(vel.x) };
+        let ground = on_ground.then(|| Ground::at_rest(x[LAT], x[LON], x[ALT], heading, ground_pitch_rad));
         let mut f = Flight {
             p,
             legs,
@@ -215,6 +244,13 @@ impl Simulation {
             dryden: crate::wind::DrydenFilter::default(),
             gammas: crate::aerosonde::InertiaGammas::new(&p),
             aero: crate::aerosonde::AeroConstants::new(&p),
+            ground,
+            engine: Engine::new(&plan.engine),
+            ground_pitch_rad,
+            takeoff_throttle: ground_phase::takeoff_throttle(&p, plan.stall_speed_m_s(), g0),
+            rotating: false,
+            flaring: false,
+            flare_started_s: 0.0,
         };
         if f.legs.is_empty() {
             f.holding = true;
@@ -307,6 +343,12 @@ impl Flight {
         self.circle_acc_rad = 0.0;
         self.completed_circles_rad = 0.0;
         self.ap.reset_course();
+        self.rotating = false;
+        self.flaring = false;
+        if let Some(g) = &self.ground {
+            self.course_ref_rad = wrap_pi(g.course.x);
+            return;
+        }
         let q = dynamics::quat_of(&self.x);
         let (roll, _, _) = euler_rad(q);
         let v = self.vel();
@@ -316,6 +358,9 @@ impl Flight {
         let lateral = if self.holding { Lateral::Course(None) } else { self.legs[self.leg].lateral };
         if let Lateral::Orbit(r, dir) | Lateral::FigureEight(r, dir) = lateral {
             self.place_orbit_center(r, dir);
+        }
+        if let Lateral::STurns(..) = lateral {
+            self.orbit_dir = 1.0;
         }
     }
 
@@ -343,9 +388,10 @@ impl Flight {
             End::Duration(d) => self.leg_t_s >= d - 1e-9,
             End::AltitudeCommand => (self.h_cmd_m - leg.alt_target_m).abs() < 1e-9,
             End::AirspeedCommand => (self.va_cmd_m_s - leg.airspeed_target_m_s).abs() < 1e-9,
+            End::Stopped => self.ground.as_ref().is_some_and(Ground::stopped),
             End::CourseChange(h, nominal_s) => {
                 // A figure eight turns both ways: count the course turned on each circle.
-                let turned = if let Lateral::FigureEight(..) = leg.lateral {
+                let turned = if let Lateral::FigureEight(..) | Lateral::STurns(..) = leg.lateral {
                     self.completed_circles_rad + self.circle_acc_rad.abs()
                 } else {
                     self.course_acc_rad.abs()
@@ -385,6 +431,9 @@ impl Flight {
 
     fn step(&mut self) -> Result<(), FlightError> {
         self.check_leg_end()?;
+        if self.ground.is_some() {
+            return self.ground_step();
+        }
         let h = self.h_s;
         let q = dynamics::quat_of(&self.x);
         let (roll, pitch) = roll_pitch_rad(q);
@@ -410,7 +459,13 @@ impl Flight {
             let l = &self.legs[self.leg];
             (l.alt_target_m, l.alt_rate_m_s, l.airspeed_target_m_s, l.airspeed_rate_m_s2, l.lateral)
         };
-        let dh = (alt_target - self.h_cmd_m).clamp(-alt_rate * h, alt_rate * h);
+        let dh = match self.flare_height_m() {
+            Some(flare_m) => {
+                self.check_flare_timeout()?;
+                self.landing_altitude_step(flare_m, alt_target, alt_rate, h)
+            }
+            None => (alt_target - self.h_cmd_m).clamp(-alt_rate * h, alt_rate * h),
+        };
         self.h_cmd_m += dh;
         let h_dot_cmd = dh / h;
         let dv = (va_target - self.va_cmd_m_s).clamp(-va_rate * h, va_rate * h);
@@ -421,6 +476,14 @@ impl Flight {
             Lateral::Course(c) => (Some(c.unwrap_or(self.course_ref_rad)), 0.0),
             Lateral::Bank(b) => (None, b),
             Lateral::TurnRate(r) => (None, (va_c * r / g).atan()),
+            Lateral::STurns(b, per_turn) => {
+                if self.circle_acc_rad.abs() >= per_turn {
+                    self.completed_circles_rad += self.circle_acc_rad.abs();
+                    self.circle_acc_rad = 0.0;
+                    self.orbit_dir = -self.orbit_dir;
+                }
+                (None, self.orbit_dir * b)
+            }
             Lateral::Orbit(r, _) | Lateral::FigureEight(r, _) => {
                 if let Lateral::FigureEight(_, _) = lateral
                     && self.circle_acc_rad.abs() >= std::f64::consts::TAU
@@ -438,20 +501,7 @@ impl Flight {
                 (Some(chi + wrap_pi(chi_c - chi)), lam * (vg * vg / (g * r)).atan())
             }
         };
-        // Feed-forward pitch and throttle for the load factor of the bank and the flight-path angle.
-        let n = 1.0 / roll.cos().clamp(0.5, 1.0);
-        let cl_trim = self.p.c_l_0 + self.p.c_l_alpha * self.trim0.alpha_rad;
-        let va0 = self.trim0.airspeed_m_s;
-        let cl_req = n * cl_trim * (va0 / va_c).powi(2);
-        let alpha_ff = self.trim0.alpha_rad + (cl_req - cl_trim) / self.p.c_l_alpha;
-        let gamma_c = (h_dot_cmd / va_c).clamp(-0.5, 0.5).asin();
-        let pitch_ff = alpha_ff * roll.cos() + gamma_c;
-        let rho = self.p.rho_kg_m3;
-        let drag =
-            0.5 * rho * va_c * va_c * self.p.wing_area_m2 * self.p.drag_coefficient_k(&self.aero, alpha_ff);
-        let thrust = drag + self.p.mass_kg * g * gamma_c.sin();
-        let k2 = 2.0 * thrust / (rho * self.p.prop_area_m2 * self.p.c_prop) + va_c * va_c;
-        let throttle_ff = k2.max(0.0).sqrt() / self.p.k_motor;
+        let (pitch_ff, throttle_ff) = self.feed_forward(roll, va_c, h_dot_cmd, g);
         let meas = Measured {
             roll_rad: roll,
             pitch_rad: pitch,
@@ -484,6 +534,7 @@ impl Flight {
         let u = self.inputs(controls, eta);
         let v_before = self.vel();
         self.x = dynamics::rk4_step_with(&self.p, &self.x, &u, h, &kin0);
+        self.engine.advance(self.x[ACT + 3], h);
         self.t_s += h;
         self.leg_t_s += h;
         let v_after = self.vel();
@@ -497,7 +548,9 @@ impl Flight {
         // Envelope checks.
         let bad = if !self.x.iter().all(|v| v.is_finite()) {
             Some("state is no longer finite".to_string())
-        } else if self.x[ALT] < self.ground_alt_m {
+        } else if self.x[ALT] < self.ground_alt_m && self.flare_height_m().is_some() {
+            return self.touch_down();
+        } else if self.x[ALT] < self.ground_alt_m - self.ground_clearance_m() {
             Some(format!("height {:.1} m is below the ground {:.1} m", self.x[ALT], self.ground_alt_m))
         } else if air.alpha_rad > self.stall_alpha_rad {
             Some(format!("stalled: angle of attack {:.1} deg", air.alpha_rad.to_degrees()))
@@ -511,7 +564,29 @@ impl Flight {
         Ok(())
     }
 
+    /// Feed-forward pitch and throttle for the load factor of the bank `roll` and the flight-path
+    /// angle of the climb rate `h_dot_cmd` at the airspeed command `va_c`.
+    fn feed_forward(&self, roll: f64, va_c: f64, h_dot_cmd: f64, g: f64) -> (f64, f64) {
+        let n = 1.0 / roll.cos().clamp(0.5, 1.0);
+        let cl_trim = self.p.c_l_0 + self.p.c_l_alpha * self.trim0.alpha_rad;
+        let va0 = self.trim0.airspeed_m_s;
+        let cl_req = n * cl_trim * (va0 / va_c).powi(2);
+        let alpha_ff = self.trim0.alpha_rad + (cl_req - cl_trim) / self.p.c_l_alpha;
+        let gamma_c = (h_dot_cmd / va_c).clamp(-0.5, 0.5).asin();
+        let pitch_ff = alpha_ff * roll.cos() + gamma_c;
+        let rho = self.p.rho_kg_m3;
+        let drag =
+            0.5 * rho * va_c * va_c * self.p.wing_area_m2 * self.p.drag_coefficient_k(&self.aero, alpha_ff);
+        let thrust = drag + self.p.mass_kg * g * gamma_c.sin();
+        let k2 = 2.0 * thrust / (rho * self.p.prop_area_m2 * self.p.c_prop) + va_c * va_c;
+        let throttle_ff = k2.max(0.0).sqrt() / self.p.k_motor;
+        (pitch_ff, throttle_ff)
+    }
+
     fn sample(&mut self) -> TruthSample {
+        if let Some(gr) = self.ground.clone() {
+            return self.ground_sample(&gr);
+        }
         let u = self.inputs(dynamics::actuators_of(&self.x), [0.0; 3]);
         let kin = dynamics::kinetics(&self.p, &self.x, &u);
         let q = dynamics::quat_of(&self.x);
@@ -527,6 +602,7 @@ impl Flight {
         } else {
             DVec3::ZERO
         };
+        let (vib_acc, vib_gyro) = self.engine.vibration();
         TruthSample {
             t_s: self.t_s,
             q_body_to_ned: if q.w < 0.0 { -q } else { q },
@@ -539,6 +615,9 @@ impl Flight {
             lat_deg: self.x[LAT].to_degrees(),
             lon_deg: self.x[LON].to_degrees(),
             alt_m: self.x[ALT],
+            vibration_acc_m_s2: vib_acc,
+            vibration_gyro_rad_s: vib_gyro,
+            on_ground: false,
         }
     }
 }

@@ -175,6 +175,9 @@ pub fn import_xplane_str(text: &str) -> Result<Vec<TruthSample>, XPlaneError> {
             lat_deg: rows[i].v[idx[7]],
             lon_deg: rows[i].v[idx[8]],
             alt_m: rows[i].v[idx[9]] * FT_M,
+            vibration_acc_m_s2: DVec3::ZERO,
+            vibration_gyro_rad_s: DVec3::ZERO,
+            on_ground: false,
         });
     }
     Ok(out)

@@ -316,17 +316,25 @@ impl LoadedConfig {
             })?;
             let b_ned = DVec3::new(b.north_nt, b.east_nt, b.down_nt);
             let q: DQuat = s.q_body_to_ned;
-            let m = imu.measure(&TrueSensors {
+            let mut truth_in = TrueSensors {
                 gyr_rad_s: s.omega_increment_body_rad_s + s.earth_rate_body_rad_s,
                 acc_m_s2: s.specific_force_body_m_s2,
                 mag_nt: q.conjugate() * b_ned,
-            });
+            };
+            // Engine vibration is an IMU-side signal of the plan (zero unless its [engine] sets one).
+            if s.vibration_gyro_rad_s != DVec3::ZERO || s.vibration_acc_m_s2 != DVec3::ZERO {
+                truth_in.gyr_rad_s += s.vibration_gyro_rad_s;
+                truth_in.acc_m_s2 += s.vibration_acc_m_s2;
+            }
+            let m = imu.measure(&truth_in);
+            let airspeed = s.airspeed_m_s();
             rows.push(StreamRow {
                 t_s: s.t_s,
                 gyr_rad_s: m.gyr_rad_s,
                 acc_m_s2: m.acc_m_s2,
                 mag_nt: Some(m.mag_nt),
-                airspeed_m_s: Some(s.airspeed_m_s()),
+                // The profile's pitot reading when it has an [airspeed] section, else the truth.
+                airspeed_m_s: Some(imu.measure_airspeed(airspeed).unwrap_or(airspeed)),
                 position: Some([s.lat_deg, s.lon_deg, s.alt_m]),
                 truth: Some(q),
                 vel_ned_m_s: Some(s.vel_ned_m_s),

@@ -13,6 +13,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::airspeed::{AIRSPEED_KEYS, AirspeedConfig};
 use crate::error::ConfigError;
 use crate::per_axis::PerAxis;
 
@@ -186,6 +187,9 @@ pub struct SensorProfile {
     pub accelerometer: AccelerometerConfig,
     /// Magnetometer errors.
     pub magnetometer: MagnetometerConfig,
+    /// Airspeed sensor errors; absent = no airspeed sensor (the harness passes the true airspeed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub airspeed: Option<AirspeedConfig>,
 }
 
 /// Keys accepted in `[gyroscope]`.
@@ -242,7 +246,7 @@ pub const MAGNETOMETER_KEYS: &[&str] = &[
 
 /// Top-level keys of a profile file.
 pub const PROFILE_KEYS: &[&str] =
-    &["description", "drift_update_interval_s", "gyroscope", "accelerometer", "magnetometer"];
+    &["description", "drift_update_interval_s", "gyroscope", "accelerometer", "magnetometer", "airspeed"];
 
 /// The words a unit suffix is made of.
 const UNIT_TOKENS: &[&str] = &["deg", "s", "s2", "m", "nt", "sqrt", "h", "hz", "percent"];
@@ -283,6 +287,7 @@ pub(crate) fn check_profile_keys(table: &toml::Table, prefix: &str) -> Result<()
         ("gyroscope", GYROSCOPE_KEYS),
         ("accelerometer", ACCELEROMETER_KEYS),
         ("magnetometer", MAGNETOMETER_KEYS),
+        ("airspeed", AIRSPEED_KEYS),
     ] {
         if let Some(toml::Value::Table(sub)) = table.get(section) {
             check_keys(sub, &format!("{prefix}{section}."), known)?;
@@ -325,6 +330,9 @@ impl SensorProfile {
     /// Checks every value (signs of deviations, finiteness, conflicting or missing keys) for a
     /// simulation at `sample_rate_hz`, the same checks [`crate::SensorModel::new`] makes.
     pub fn validate(&self, sample_rate_hz: f64) -> Result<(), ConfigError> {
+        if let Some(a) = &self.airspeed {
+            a.validate()?;
+        }
         crate::spec::ProfileSpec::from_profile(self, sample_rate_hz).map(|_| ())
     }
 }

@@ -38,6 +38,7 @@
 //! ziggurat's slow paths), `serde`/`toml` (configs),
 //! `thiserror` (the error type). No internal crate: the simulator only needs true sensor values.
 
+pub mod airspeed;
 pub mod allan;
 pub mod config;
 pub mod error;
@@ -52,6 +53,7 @@ pub mod triad;
 pub mod ziggurat;
 mod ziggurat_tables;
 
+pub use airspeed::{AirspeedConfig, AirspeedModel};
 pub use allan::{
     AllanPoint, allan_deviation_curve, gauss_markov_allan_deviation, overlapping_allan_deviation,
 };

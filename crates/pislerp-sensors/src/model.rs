@@ -2,6 +2,7 @@
 
 use glam::{BVec3, DVec3};
 
+use crate::airspeed::AirspeedModel;
 use crate::config::SensorProfile;
 use crate::error::ConfigError;
 use crate::profiles::builtin_profile;
@@ -68,6 +69,7 @@ pub struct SensorModel {
     gyroscope: TriadModel,
     accelerometer: TriadModel,
     magnetometer: TriadModel,
+    airspeed: Option<AirspeedModel>,
     sample_rate_hz: f64,
 }
 
@@ -76,7 +78,9 @@ impl SensorModel {
     /// error names the offending key.
     pub fn new(profile: &SensorProfile, seed: u64, sample_rate_hz: f64) -> Result<Self, ConfigError> {
         let spec = ProfileSpec::from_profile(profile, sample_rate_hz)?;
-        Self::from_spec(&spec, seed, sample_rate_hz)
+        let mut model = Self::from_spec(&spec, seed, sample_rate_hz)?;
+        model.airspeed = profile.airspeed.as_ref().map(|a| AirspeedModel::new(a, seed)).transpose()?;
+        Ok(model)
     }
 
     /// Builds the model from a built-in profile (`paper-table1`, `consumer-mems`, `ideal`).
@@ -86,7 +90,7 @@ impl SensorModel {
 
     /// Builds the model from SI specs (e.g. a profile resolved with [`ProfileSpec::from_profile`]
     /// and then edited with [`TriadSpec::without`]). The noise standard deviations in `spec` are per
-    /// sample, so `sample_rate_hz` must be the rate they were resolved for.
+    /// sample, so `sample_rate_hz` must be the rate they were resolved for. No airspeed sensor.
     pub fn from_spec(spec: &ProfileSpec, seed: u64, sample_rate_hz: f64) -> Result<Self, ConfigError> {
         Ok(Self {
             gyroscope: TriadModel::new(&spec.gyroscope, SensorKind::Gyroscope, seed, sample_rate_hz)?,
@@ -102,6 +106,7 @@ impl SensorModel {
                 seed,
                 sample_rate_hz,
             )?,
+            airspeed: None,
             sample_rate_hz,
         })
     }
@@ -118,6 +123,18 @@ impl SensorModel {
         let (acc_m_s2, acc) = self.accelerometer.measure(truth.acc_m_s2);
         let (mag_nt, mag) = self.magnetometer.measure(truth.mag_nt);
         MeasuredSensors { gyr_rad_s, acc_m_s2, mag_nt, saturated: Saturation { gyr, acc, mag } }
+    }
+
+    /// One airspeed reading (m/s) for the true airspeed `true_m_s`, or `None` when the profile has
+    /// no `[airspeed]` section. Call once per sample, in time order (its noise is a stream).
+    #[inline]
+    pub fn measure_airspeed(&mut self, true_m_s: f64) -> Option<f64> {
+        self.airspeed.as_mut().map(|a| a.measure(true_m_s))
+    }
+
+    /// The airspeed sensor, when the profile has one.
+    pub fn airspeed(&self) -> Option<&AirspeedModel> {
+        self.airspeed.as_ref()
     }
 
     /// Clamped-sample counts per axis so far.

@@ -122,6 +122,17 @@ impl NormalStream {
         Self { rng: stream_rng(seed, sensor, term), ring: [0; 4 * RING_WORDS], used: 0, read: 0 }
     }
 
+    /// The draws of stream number `id` for `seed` (same key derivation as [`stream_rng`]): for
+    /// sensors outside the triads, such as the airspeed sensor ([`crate::airspeed`]).
+    pub fn with_stream_id(seed: u64, id: u64) -> Self {
+        let mut key = [0u8; 32];
+        key[..8].copy_from_slice(&seed.to_le_bytes());
+        key[8..].copy_from_slice(KEY_TAG);
+        let mut rng = ChaCha8Rng::from_seed(key);
+        rng.set_stream(id);
+        Self { rng, ring: [0; 4 * RING_WORDS], used: 0, read: 0 }
+    }
+
     /// The next 64 words of the stream, into the ring (the caller makes sure there is room).
     #[inline(always)]
     fn read_words(&mut self) {

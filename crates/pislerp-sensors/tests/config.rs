@@ -281,6 +281,7 @@ signs = "seeded"
     p2.magnetometer.noise_std_nt = Some(PerAxis::splat(1.0));
     p2.description = Some("all keys".to_string());
     p2.drift_update_interval_s = Some(0.5);
+    p2.airspeed = Some(pislerp_sensors::AirspeedConfig::default());
     let table: toml::Table = toml::from_str(&toml::to_string(&p2).unwrap()).unwrap();
     let top: Vec<&String> = table.keys().collect();
     assert_eq!(top.len(), pislerp_sensors::config::PROFILE_KEYS.len(), "{top:?}");
@@ -291,6 +292,7 @@ signs = "seeded"
         ("gyroscope", GYROSCOPE_KEYS),
         ("accelerometer", ACCELEROMETER_KEYS),
         ("magnetometer", MAGNETOMETER_KEYS),
+        ("airspeed", pislerp_sensors::airspeed::AIRSPEED_KEYS),
     ] {
         let serialised: Vec<&String> = table[section].as_table().unwrap().keys().collect();
         assert_eq!(serialised.len(), keys.len(), "{section}: {serialised:?}");
