@@ -110,7 +110,24 @@ FLIGHTS = [
     ("climbs-canberra", "climb-descent-speed", "canberra", (2.0, 2.0), "moderate", "consumer", "check"),
 ]
 
-PROFILES = {"table1": "paper-table1", "consumer": "../sensors/consumer-flight.toml"}
+PROFILES = {
+    "table1": "paper-table1",
+    "consumer": "../sensors/consumer-flight.toml",
+    "real-log": "../sensors/real-log.toml",
+}
+
+# Flights on the example plans of configs/flights/ (ground starts, the trainer and the fast
+# airframe, engine vibration): (name, plan file, [flight] overrides, class, half).
+PLAN_FLIGHTS = [
+    ("trainer-circuit-zurich", "trainer-circuit.toml", {}, "table1", "tuning"),
+    ("fast-s-turns-libreville-table1", "fast-s-turns.toml", {}, "table1", "check"),
+    ("trainer-circuit-canberra", "trainer-circuit.toml", {"lat_deg": -35.3, "lon_deg": 149.1, "date": 2024.2}, "consumer", "tuning"),
+    ("fast-s-turns-libreville", "fast-s-turns.toml", {}, "consumer", "check"),
+    ("trainer-circuit-reallog", "trainer-circuit.toml", {}, "real-log", "tuning"),
+    ("loiter-70s-reallog", "loiter.toml", {"date": 2030.0}, "real-log", "tuning"),
+    ("fast-s-turns-reallog", "fast-s-turns.toml", {}, "real-log", "check"),
+    ("calm-cruise-69n-reallog", "calm-cruise.toml", {}, "real-log", "check"),
+]
 
 def main():
     fam = ROOT / "configs" / "family"
@@ -139,6 +156,14 @@ def main():
         run = (HEADER + f"# Family run config `{name}` ({cls} sensors, {half} half): configs/family.toml.\n"
                f'[flight]\nplan = "plans/{name}.toml"\n\n[sensors]\nprofile = "{PROFILES[cls]}"\nseed = {2000 + i}\n\n'
                '[run]\ninit = "truth"\n')
+        (fam / f"{name}.toml").write_text(run)
+        entries.append(f'[[flights]]\nconfig = "family/{name}.toml"\nclass = "{cls}"\nhalf = "{half}"\n')
+    for j, (name, plan, overrides, cls, half) in enumerate(PLAN_FLIGHTS):
+        keys = "".join(f"{k} = {v}\n" for k, v in overrides.items())
+        run = (HEADER + f"# Family run config `{name}` ({cls} sensors, {half} half): configs/family.toml,\n"
+               f"# on the example plan configs/flights/{plan}.\n"
+               f'[flight]\nplan = "../flights/{plan}"\n{keys}\n[sensors]\nprofile = "{PROFILES[cls]}"\n'
+               f'seed = {3000 + j}\n\n[run]\ninit = "truth"\n')
         (fam / f"{name}.toml").write_text(run)
         entries.append(f'[[flights]]\nconfig = "family/{name}.toml"\nclass = "{cls}"\nhalf = "{half}"\n')
     family = (HEADER + "# The flight family: `pislerp family configs/family.toml` (keys: configs/README.md).\n"
