@@ -28,6 +28,7 @@ use crate::drive::run_estimator;
 use crate::error::CliError;
 use crate::estimators::EstimatorSpec;
 use crate::output::write_atomically;
+use crate::table::{Align, Table};
 
 /// The estimators scored when neither `--estimator` nor `--config` chooses.
 pub const DEFAULT_ESTIMATORS: [&str; 5] = ["gyro-only", "pi-slerp", "pi-slerp-paper", "mahony", "madgwick"];
@@ -244,50 +245,66 @@ fn group_means(groups: &Groups, trials: &BTreeMap<String, BroadFigures>) -> BTre
 }
 
 /// The printed table: total / heading / inclination RMSE (deg) per trial and estimator, the
-/// mean, and the group means.
+/// mean, and the group means; columns as wide as the longest trial, group or label.
 fn table(
     labels: &[String],
     per_trial: &[(String, Vec<BroadScore>)],
     summaries: &[BroadEstimatorSummary],
     groups: &Groups,
 ) -> String {
-    let width = per_trial
-        .iter()
-        .map(|(n, _)| n.len())
-        .chain(groups.iter().map(|(g, _)| g.len() + 7))
-        .max()
-        .unwrap_or(5)
-        .max(5);
-    let mut out = format!("BROAD RMSE, deg: total / heading / inclination\n{:<width$}", "trial");
-    for l in labels {
-        out.push_str(&format!(" | {l:^20}"));
-    }
-    out.push('\n');
-    let cell = |f: &BroadFigures| {
-        format!(" | {:>6.2} {:>6.2} {:>6.2}", f.total_rmse_deg, f.heading_rmse_deg, f.inclination_rmse_deg)
+    let figures = [("total", Align::Right), ("heading", Align::Right), ("inclination", Align::Right)];
+    let mut t =
+        labels.iter().fold(Table::new().block("", &[("trial", Align::Left)]), |t, l| t.block(l, &figures));
+    let row = |name: String, figures: &mut dyn Iterator<Item = BroadFigures>| {
+        let mut cells = vec![name];
+        for f in figures {
+            cells.extend(
+                [f.total_rmse_deg, f.heading_rmse_deg, f.inclination_rmse_deg].map(|x| format!("{x:.2}")),
+            );
+        }
+        cells
     };
     for (name, scores) in per_trial {
-        out.push_str(&format!("{name:<width$}"));
-        for s in scores {
-            out.push_str(&cell(&BroadFigures::from(*s)));
-        }
-        out.push('\n');
+        t.row(row(name.clone(), &mut scores.iter().map(|s| BroadFigures::from(*s))));
     }
-    out.push_str(&format!("{:<width$}", "mean"));
-    for s in summaries {
-        out.push_str(&cell(&s.mean));
-    }
-    out.push('\n');
+    t.row(row("mean".into(), &mut summaries.iter().map(|s| s.mean)));
     for (g, _) in groups {
         if summaries.first().is_some_and(|s| s.groups.contains_key(g)) {
-            out.push_str(&format!("{:<width$}", format!("group: {g}")));
-            for s in summaries {
-                if let Some(f) = s.groups.get(g) {
-                    out.push_str(&cell(f));
-                }
-            }
-            out.push('\n');
+            t.row(row(format!("group: {g}"), &mut summaries.iter().filter_map(|s| s.groups.get(g).copied())));
         }
     }
-    out
+    format!("BROAD RMSE, deg: total / heading / inclination\n{}", t.render())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::table::{LONG_LABEL, assert_aligned};
+
+    #[test]
+    fn the_table_lines_up_with_40_character_labels() {
+        let score = BroadScore {
+            total_rmse_deg: 123.456,
+            heading_rmse_deg: 2.0,
+            inclination_rmse_deg: 0.5,
+            scored_samples: 10,
+            missing_truth_samples: 0,
+        };
+        let figures = BroadFigures::from(score);
+        let summary = BroadEstimatorSummary {
+            trials: BTreeMap::from([(LONG_LABEL.to_string(), figures)]),
+            mean: figures,
+            groups: BTreeMap::from([("undisturbed".to_string(), figures)]),
+        };
+        let labels = vec!["pi-slerp".to_string(), LONG_LABEL.to_string()];
+        let per_trial =
+            vec![(LONG_LABEL.to_string(), vec![score, score]), ("01_short".to_string(), vec![score, score])];
+        let groups: Groups = vec![("undisturbed".to_string(), vec![LONG_LABEL.to_string()])];
+        let text = table(&labels, &per_trial, &[summary.clone(), summary], &groups);
+        assert_aligned(&text, 1);
+        assert!(
+            text.contains("group: undisturbed") && text.lines().nth(1).unwrap().contains(LONG_LABEL),
+            "{text}"
+        );
+    }
 }

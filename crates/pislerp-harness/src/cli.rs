@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
+use crate::csv_numbers::Precision;
+
 /// Attitude estimation for fixed-wing UAVs with a MEMS IMU and magnetometer (PI-SLERP filter).
 ///
 /// With no command, `pislerp` runs the built-in default scenario (the paper's experiment), as
@@ -42,6 +44,11 @@ pub struct RunArgs {
     /// Output directory for summary.json, estimate CSVs and plots. Default: `out`.
     #[arg(long, default_value = "out")]
     pub out: PathBuf,
+    /// Digits of the CSV numbers: `compact` (time as given, angles in degrees to 6 decimals, every
+    /// other value to 9 significant digits) or `full` (every value as the shortest text that reads
+    /// back to the same f64, up to 17 digits). Default: `compact`.
+    #[arg(long, value_enum, default_value_t = Precision::Compact)]
+    pub precision: Precision,
 }
 
 /// Truth and simulated sensors written as a sensor-stream CSV (with truth columns).
@@ -52,6 +59,11 @@ pub struct SimulateArgs {
     /// Sensor-stream CSV to write.
     #[arg(long)]
     pub out: PathBuf,
+    /// Digits of the CSV numbers: `compact` (time as given, angles in degrees to 6 decimals, every
+    /// other value to 9 significant digits) or `full` (every value as the shortest text that reads
+    /// back to the same f64, up to 17 digits). Default: `compact`.
+    #[arg(long, value_enum, default_value_t = Precision::Compact)]
+    pub precision: Precision,
 }
 
 /// One estimator over a recorded sensor-stream CSV.
@@ -87,6 +99,11 @@ pub struct EstimateArgs {
     /// magnetometer sample. Default: off.
     #[arg(long)]
     pub init_from_truth: bool,
+    /// Digits of the CSV numbers: `compact` (time as given, angles in degrees to 6 decimals, every
+    /// other value to 9 significant digits) or `full` (every value as the shortest text that reads
+    /// back to the same f64, up to 17 digits). Default: `compact`.
+    #[arg(long, value_enum, default_value_t = Precision::Compact)]
+    pub precision: Precision,
 }
 
 /// Geomagnetic field at one point, or at every point of a CSV.

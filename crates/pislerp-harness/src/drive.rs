@@ -8,7 +8,7 @@ use pislerp_estimator::{Initialisation, Sample};
 
 use crate::error::CliError;
 use crate::estimators::EstimatorSpec;
-use crate::metrics::{ErrorStats, attitude_error};
+use crate::metrics::{AttitudeError, ErrorStats, attitude_error};
 use crate::stream::StreamRow;
 
 /// The result of one estimator over one stream.
@@ -20,6 +20,8 @@ pub struct EstimatorRun {
     pub estimates: Vec<DQuat>,
     /// Error statistics, when the stream has truth.
     pub stats: Option<ErrorStats>,
+    /// The error after each row, when every row has truth (else empty).
+    pub errors: Vec<AttitudeError>,
     /// Rows the estimator rejected (non-finite gyro, time not increasing, bad dt).
     pub rejected_samples: u64,
     /// Mean wall time per `update`, ns, measured in this run (includes building the sample).
@@ -79,14 +81,24 @@ pub fn run_estimator(
         estimates.push(est.attitude());
     }
     let ns_per_step = start.elapsed().as_nanos() as f64 / rows.len().max(1) as f64;
-    let stats = if rows.iter().all(|r| r.truth.is_some()) {
+    let (stats, errors) = if rows.iter().all(|r| r.truth.is_some()) {
+        let errors: Vec<AttitudeError> = estimates
+            .iter()
+            .zip(rows)
+            .map(|(q, r)| attitude_error(*q, r.truth.unwrap_or(DQuat::IDENTITY)))
+            .collect();
         let mut s = ErrorStats::default();
-        for (q, r) in estimates.iter().zip(rows) {
-            s.add(&attitude_error(*q, r.truth.unwrap_or(DQuat::IDENTITY)));
-        }
-        Some(s)
+        errors.iter().for_each(|e| s.add(e));
+        (Some(s), errors)
     } else {
-        None
+        (None, Vec::new())
     };
-    Ok(EstimatorRun { label: spec.label(), estimates, stats, rejected_samples: rejected, ns_per_step })
+    Ok(EstimatorRun {
+        label: spec.label(),
+        estimates,
+        stats,
+        errors,
+        rejected_samples: rejected,
+        ns_per_step,
+    })
 }

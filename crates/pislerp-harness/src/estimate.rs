@@ -9,8 +9,9 @@ use crate::cli::EstimateArgs;
 use crate::drive::run_estimator;
 use crate::error::CliError;
 use crate::estimators::EstimatorSpec;
-use crate::output::{Summary, write_atomically, write_estimates};
+use crate::output::{Summary, write_atomically, write_estimates_at};
 use crate::reference::{FieldConfig, reference_field};
+use crate::run_cmd::error_table;
 use crate::stream::read_stream_file;
 
 /// The `--config` file of `pislerp estimate`: the estimator's parameters as one `[estimator]`
@@ -95,34 +96,25 @@ pub fn run(args: &EstimateArgs) -> Result<(), CliError> {
     let mag_ref = reference_field(&stream.rows, args.date.as_deref(), field.as_ref())
         .map_err(|e| CliError::new(format!("{}: {}", args.input.display(), e.message)))?;
     let run = run_estimator(&spec, &stream.rows, &mag_ref, init)?;
-    write_atomically(&args.out, |w| write_estimates(w, &stream.rows, &run.estimates))?;
+    write_atomically(&args.out, |w| {
+        write_estimates_at(w, &stream.rows, &run.estimates, &run.errors, args.precision)
+    })?;
     let skipped = stream.skipped.len() as u64;
     if let Some(summary_path) = &args.summary {
         Summary::from_runs(stream.rows.len() as u64, std::slice::from_ref(&run), skipped)
             .write(summary_path)?;
     }
     let rejected = run.rejected_samples + skipped;
-    match run.stats {
-        Some(s) => {
-            let (r, m) = (s.rmse(), s.max_abs());
-            println!(
-                "{}: {} samples, {} rejected; RMSE roll {:.3} pitch {:.3} yaw {:.3} total {:.3} deg; max total {:.3} deg",
-                run.label,
-                stream.rows.len(),
-                rejected,
-                r.roll,
-                r.pitch,
-                r.yaw,
-                r.total,
-                m.total
-            );
-        }
-        None => println!(
+    if run.stats.is_some() {
+        println!("{}: {} samples, {} rejected", run.label, stream.rows.len(), rejected);
+        print!("{}", error_table(std::slice::from_ref(&run)));
+    } else {
+        println!(
             "{}: {} samples, {} rejected (no truth columns: no errors)",
             run.label,
             stream.rows.len(),
             rejected
-        ),
+        );
     }
     Ok(())
 }

@@ -15,6 +15,7 @@ pub mod broad_cmd;
 pub mod broad_reader;
 pub mod broad_score;
 pub mod cli;
+pub mod csv_numbers;
 pub mod drive;
 pub mod error;
 pub mod estimate;
@@ -32,6 +33,7 @@ pub mod stream;
 pub mod sweep_cmd;
 pub mod sweep_grid;
 pub mod sweep_plot;
+pub mod table;
 
 pub use error::CliError;
 
@@ -40,7 +42,9 @@ use cli::Command;
 /// Runs one parsed command. `None` is the default job: `run` with the built-in scenario.
 pub fn dispatch(command: Option<Command>) -> Result<(), CliError> {
     match command {
-        None => run_cmd::run(&cli::RunArgs { config: None, out: "out".into() }),
+        None => {
+            run_cmd::run(&cli::RunArgs { config: None, out: "out".into(), precision: Default::default() })
+        }
         Some(Command::Run(args)) => run_cmd::run(&args),
         Some(Command::Simulate(args)) => simulate_cmd::run(&args),
         Some(Command::Estimate(args)) => estimate::run(&args),

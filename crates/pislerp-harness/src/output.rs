@@ -9,9 +9,10 @@ use glam::DQuat;
 use pislerp_quat::{canonical, to_euler_zyx};
 use serde::Serialize;
 
+use crate::csv_numbers::{ColumnClass, NumberWriter, Precision};
 use crate::drive::EstimatorRun;
 use crate::error::CliError;
-use crate::metrics::{AxisValues, attitude_error};
+use crate::metrics::{AttitudeError, AxisValues, attitude_error};
 use crate::stream::StreamRow;
 
 /// Writes `path` by calling `fill` on a buffered temp file next to it, then renaming it into
@@ -39,40 +40,52 @@ pub fn write_atomically(
 }
 
 /// The estimate CSV: `t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg` and, when every row has truth,
-/// `err_roll_deg,err_pitch_deg,err_yaw_deg,err_total_deg`. Quaternions with `w >= 0`.
+/// `err_roll_deg,err_pitch_deg,err_yaw_deg,err_total_deg`. Quaternions with `w >= 0`; numbers in
+/// the compact form of [`crate::csv_numbers`].
 pub fn write_estimates(out: &mut dyn Write, rows: &[StreamRow], estimates: &[DQuat]) -> std::io::Result<()> {
-    let truth = rows.iter().all(|r| r.truth.is_some());
+    let errors: Vec<AttitudeError> = match rows.iter().map(|r| r.truth).collect::<Option<Vec<DQuat>>>() {
+        Some(truth) => estimates.iter().zip(truth).map(|(q, t)| attitude_error(*q, t)).collect(),
+        None => Vec::new(),
+    };
+    write_estimates_at(out, rows, estimates, &errors, Precision::Compact)
+}
+
+/// The estimate CSV of [`write_estimates`] from the errors already known (`errors[i]` of row `i`;
+/// the error columns are written when there is one for every row), the numbers at `precision`.
+pub fn write_estimates_at(
+    out: &mut dyn Write,
+    rows: &[StreamRow],
+    estimates: &[DQuat],
+    errors: &[AttitudeError],
+    precision: Precision,
+) -> std::io::Result<()> {
+    let with_errors = !rows.is_empty() && errors.len() == rows.len();
     out.write_all(b"t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg")?;
-    if truth {
+    if with_errors {
         out.write_all(b",err_roll_deg,err_pitch_deg,err_yaw_deg,err_total_deg")?;
     }
     out.write_all(b"\n")?;
-    let mut buf = ryu::Buffer::new();
+    let mut numbers = NumberWriter::new(precision);
     let mut line = String::with_capacity(256);
-    for (r, q) in rows.iter().zip(estimates) {
+    for (i, (r, q)) in rows.iter().zip(estimates).enumerate() {
         line.clear();
         let q = canonical(*q);
         let e = to_euler_zyx(q);
-        let mut push = |x: f64| {
-            line.push_str(buf.format(x));
+        let mut push = |class: ColumnClass, x: f64| {
+            numbers.push(&mut line, class, x);
             line.push(',');
         };
-        for x in [
-            r.t_s,
-            q.w,
-            q.x,
-            q.y,
-            q.z,
-            e.roll_rad.to_degrees(),
-            e.pitch_rad.to_degrees(),
-            e.yaw_rad.to_degrees(),
-        ] {
-            push(x);
+        push(ColumnClass::Time, r.t_s);
+        for x in [q.w, q.x, q.y, q.z] {
+            push(ColumnClass::Quaternion, x);
         }
-        if let Some(t) = r.truth.filter(|_| truth) {
-            let err = attitude_error(q, t);
+        for x in [e.roll_rad, e.pitch_rad, e.yaw_rad] {
+            push(ColumnClass::Degrees, x.to_degrees());
+        }
+        if with_errors {
+            let err = &errors[i];
             for x in [err.roll_deg, err.pitch_deg, err.yaw_deg, err.total_deg] {
-                push(x);
+                push(ColumnClass::Degrees, x);
             }
         }
         line.pop();

@@ -6,12 +6,15 @@
 
 use std::path::Path;
 
+use plotters::coord::ranged1d::{Ranged, ValueFormatter};
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
+use rayon::prelude::*;
 
 use crate::drive::EstimatorRun;
 use crate::error::CliError;
-use crate::metrics::attitude_error;
+use crate::metrics::AttitudeError;
 use crate::scenario::Scenario;
 
 /// DejaVu Sans (Bitstream Vera licence, `assets/DejaVuSans-LICENSE.txt`), embedded so plots have
@@ -20,14 +23,20 @@ pub(crate) const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
 
 const WIDTH: u32 = 1200;
 const HEIGHT: u32 = 500;
-const COLOURS: [RGBColor; 6] = [
+const COLOURS: [RGBColor; 10] = [
     RGBColor(200, 30, 30),
     RGBColor(20, 90, 200),
     RGBColor(30, 150, 60),
     RGBColor(150, 60, 170),
     RGBColor(230, 130, 0),
     RGBColor(90, 90, 90),
+    RGBColor(0, 170, 190),
+    RGBColor(140, 90, 40),
+    RGBColor(230, 90, 170),
+    RGBColor(150, 150, 20),
 ];
+/// The bottom of the log-scale total-error plot, deg: smaller errors are drawn on it.
+const LOG_FLOOR_DEG: f64 = 1e-3;
 
 fn plot_error(e: impl std::fmt::Display, path: &Path) -> CliError {
     CliError::new(format!("{}: cannot draw the plot: {e}", path.display()))
@@ -59,48 +68,74 @@ fn envelope(points: &[(f64, f64)], columns: usize) -> Vec<(f64, f64)> {
     out
 }
 
-/// Writes `error_roll.png`, `error_pitch.png`, `error_yaw.png`, `track.png` and
-/// `error_histogram.png` into `dir`.
+/// The indices of the estimators of the per-axis error plots (the paper's pair): gyro-only and
+/// pi-slerp when the run has them, else the first two.
+pub fn plotted(runs: &[EstimatorRun]) -> Vec<usize> {
+    let pick: Vec<usize> =
+        (0..runs.len()).filter(|&k| runs[k].label == "gyro-only" || runs[k].label == "pi-slerp").collect();
+    if pick.is_empty() { (0..runs.len().min(2)).collect() } else { pick }
+}
+
+/// Axis `axis` of an error (0 roll, 1 pitch, 2 yaw, 3 total), deg.
+fn axis_of(e: &AttitudeError, axis: usize) -> f64 {
+    [e.roll_deg, e.pitch_deg, e.yaw_deg, e.total_deg][axis]
+}
+
+/// `label (RMSE x.xxx deg)` for axis `axis` (0 roll, 1 pitch, 2 yaw, 3 total) of a run.
+fn legend(run: &EstimatorRun, axis: usize) -> String {
+    match run.stats.map(|s| s.rmse()) {
+        Some(r) => format!("{} (RMSE {:.3} deg)", run.label, [r.roll, r.pitch, r.yaw, r.total][axis]),
+        None => run.label.clone(),
+    }
+}
+
+/// Writes into `dir`, drawn in parallel: `error_yaw.png`, `error_pitch.png`, `error_roll.png`
+/// (the [`plotted`] pair against time in minutes, the paper's figures 5-7), `error_total.png`
+/// (the total error of every estimator, log scale), `track.png` and `error_histogram.png`.
 pub fn write_all(dir: &Path, scenario: &Scenario, runs: &[EstimatorRun]) -> Result<(), CliError> {
     // Registering twice (several runs in one process) is harmless; failure means no text.
     let _ = register_font("sans-serif", FontStyle::Normal, FONT);
-    let shown: Vec<&EstimatorRun> = {
-        let pick: Vec<&EstimatorRun> =
-            runs.iter().filter(|r| r.label == "gyro-only" || r.label == "pi-slerp").collect();
-        if pick.is_empty() { runs.iter().take(2).collect() } else { pick }
-    };
     let t_min: Vec<f64> = scenario.rows.iter().map(|r| r.t_s / 60.0).collect();
-    let errors: Vec<Vec<[f64; 4]>> = shown
-        .iter()
-        .map(|run| {
-            run.estimates
-                .iter()
-                .zip(&scenario.rows)
-                .map(|(q, r)| {
-                    let e = attitude_error(*q, r.truth.unwrap_or(*q));
-                    [e.roll_deg, e.pitch_deg, e.yaw_deg, e.total_deg]
-                })
-                .collect()
-        })
-        .collect();
-    for (axis, name) in [(2, "yaw"), (1, "pitch"), (0, "roll")] {
-        let series: Vec<(String, Vec<(f64, f64)>)> = shown
-            .iter()
-            .zip(&errors)
-            .map(|(run, e)| (run.label.clone(), t_min.iter().zip(e).map(|(t, v)| (*t, v[axis])).collect()))
-            .collect();
+    let shown = plotted(runs);
+    let every: Vec<usize> = (0..runs.len()).collect();
+    let series = |axis: usize, of: &[usize]| -> Vec<(String, Vec<(f64, f64)>)> {
+        of.iter()
+            .map(|&k| {
+                let pts = t_min.iter().zip(&runs[k].errors).map(|(t, e)| (*t, axis_of(e, axis))).collect();
+                (legend(&runs[k], axis), pts)
+            })
+            .collect()
+    };
+    let axis_chart = |axis: usize, name: &str| {
         let path = dir.join(format!("error_{name}.png"));
+        let title = format!("{name} error against time");
         line_chart(
             &path,
-            &format!("{name} error"),
+            &title,
             "time (min)",
             &format!("{name} error (deg)"),
-            &series,
+            &series(axis, &shown),
             Layout::TimeSeries,
-        )?;
-    }
-    track_chart(&dir.join("track.png"), scenario)?;
-    histogram_chart(&dir.join("error_histogram.png"), runs, scenario)
+        )
+    };
+    let jobs: Vec<Box<dyn Fn() -> Result<(), CliError> + Send + Sync + '_>> = vec![
+        Box::new(|| axis_chart(2, "yaw")),
+        Box::new(|| axis_chart(1, "pitch")),
+        Box::new(|| axis_chart(0, "roll")),
+        Box::new(|| {
+            line_chart(
+                &dir.join("error_total.png"),
+                "total error of every estimator against time",
+                "time (min)",
+                "total error (deg, log scale)",
+                &series(3, &every),
+                Layout::LogTimeSeries,
+            )
+        }),
+        Box::new(|| track_chart(&dir.join("track.png"), scenario)),
+        Box::new(|| histogram_chart(&dir.join("error_histogram.png"), runs)),
+    ];
+    jobs.par_iter().map(|job| job()).collect()
 }
 
 /// How a series is reduced and scaled before drawing.
@@ -108,6 +143,8 @@ pub fn write_all(dir: &Path, scenario: &Scenario, runs: &[EstimatorRun]) -> Resu
 enum Layout {
     /// y against time: min/max envelope per pixel column, independent axis scales.
     TimeSeries,
+    /// As `TimeSeries` with a logarithmic y axis (values below [`LOG_FLOOR_DEG`] drawn there).
+    LogTimeSeries,
     /// A path in the plane (the track): every k-th point, equal scales on both axes.
     Path,
 }
@@ -138,6 +175,11 @@ fn line_chart(
         .map(|(n, p)| {
             let r = match layout {
                 Layout::TimeSeries => envelope(p, WIDTH as usize),
+                Layout::LogTimeSeries => {
+                    let floored: Vec<(f64, f64)> =
+                        p.iter().map(|&(x, y)| (x, y.max(LOG_FLOOR_DEG))).collect();
+                    envelope(&floored, WIDTH as usize)
+                }
                 Layout::Path => stride(p, 8 * WIDTH as usize),
             };
             (n.clone(), r)
@@ -163,18 +205,37 @@ fn line_chart(
         (x0, x1, y0, y1) =
             (cx - scale * w / 2.0, cx + scale * w / 2.0, cy - scale * h / 2.0, cy + scale * h / 2.0);
     }
-    let pad = ((y1 - y0) * 0.05).max(1e-6);
     let root = BitMapBackend::new(path, (WIDTH, HEIGHT)).into_drawing_area();
     root.fill(&WHITE).map_err(e)?;
-    let mut chart = ChartBuilder::on(&root)
-        .caption(title, ("sans-serif", 24))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1.max(x0 + 1e-9), (y0 - pad)..(y1 + pad))
-        .map_err(e)?;
+    let mut builder = ChartBuilder::on(&root);
+    builder.caption(title, ("sans-serif", 24)).margin(12).x_label_area_size(40).y_label_area_size(70);
+    let x_range = x0..x1.max(x0 + 1e-9);
+    if layout == Layout::LogTimeSeries {
+        let (lo, hi) = (y0.max(LOG_FLOOR_DEG), y1.max(10.0 * LOG_FLOOR_DEG));
+        let mut chart = builder.build_cartesian_2d(x_range, (lo / 1.2..hi * 1.2).log_scale()).map_err(e)?;
+        draw_lines(&mut chart, &reduced, x_label, y_label, path)?;
+    } else {
+        let pad = ((y1 - y0) * 0.05).max(1e-6);
+        let mut chart = builder.build_cartesian_2d(x_range, (y0 - pad)..(y1 + pad)).map_err(e)?;
+        draw_lines(&mut chart, &reduced, x_label, y_label, path)?;
+    }
+    root.present().map_err(e)
+}
+
+/// The mesh, one line per series and the legend, on a chart with any y scale.
+fn draw_lines<'a, Y>(
+    chart: &mut ChartContext<'a, BitMapBackend<'a>, Cartesian2d<RangedCoordf64, Y>>,
+    series: &[(String, Vec<(f64, f64)>)],
+    x_label: &str,
+    y_label: &str,
+    path: &Path,
+) -> Result<(), CliError>
+where
+    Y: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let e = |err| plot_error(err, path);
     chart.configure_mesh().x_desc(x_label).y_desc(y_label).draw().map_err(e)?;
-    for (i, (name, pts)) in reduced.iter().enumerate() {
+    for (i, (name, pts)) in series.iter().enumerate() {
         let c = COLOURS[i % COLOURS.len()];
         chart
             .draw_series(LineSeries::new(pts.iter().copied(), c.stroke_width(1)))
@@ -182,8 +243,7 @@ fn line_chart(
             .label(name.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
     }
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(e)?;
-    root.present().map_err(e)
+    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(e)
 }
 
 fn track_chart(path: &Path, scenario: &Scenario) -> Result<(), CliError> {
@@ -201,20 +261,12 @@ fn track_chart(path: &Path, scenario: &Scenario) -> Result<(), CliError> {
     line_chart(path, "flight track", "east (m)", "north (m)", &[("track".to_string(), pts)], Layout::Path)
 }
 
-fn histogram_chart(path: &Path, runs: &[EstimatorRun], scenario: &Scenario) -> Result<(), CliError> {
+fn histogram_chart(path: &Path, runs: &[EstimatorRun]) -> Result<(), CliError> {
     let e = |err| plot_error(err, path);
     let bins = 60usize;
     let totals: Vec<(String, Vec<f64>)> = runs
         .iter()
-        .map(|run| {
-            let v = run
-                .estimates
-                .iter()
-                .zip(&scenario.rows)
-                .filter_map(|(q, r)| r.truth.map(|t| attitude_error(*q, t).total_deg))
-                .collect();
-            (run.label.clone(), v)
-        })
+        .map(|run| (run.label.clone(), run.errors.iter().map(|e| e.total_deg).collect()))
         .collect();
     // Range: up to the 99th percentile of the filter-like estimators (gyro-only drifts far).
     let mut all: Vec<f64> =
@@ -223,8 +275,9 @@ fn histogram_chart(path: &Path, runs: &[EstimatorRun], scenario: &Scenario) -> R
         all = totals.iter().flat_map(|(_, v)| v.iter().copied()).collect();
     }
     all.retain(|x| x.is_finite());
-    all.sort_by(f64::total_cmp);
-    let top = all.get(all.len().saturating_sub(1) * 99 / 100).copied().unwrap_or(1.0).max(1e-6);
+    let rank = all.len().saturating_sub(1) * 99 / 100;
+    let top =
+        if all.is_empty() { 1.0 } else { *all.select_nth_unstable_by(rank, f64::total_cmp).1 }.max(1e-6);
     let width = top / bins as f64;
     let counts: Vec<(String, Vec<f64>)> = totals
         .iter()

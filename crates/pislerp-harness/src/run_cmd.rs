@@ -8,9 +8,10 @@ use rayon::prelude::*;
 use crate::cli::RunArgs;
 use crate::drive::{EstimatorRun, run_estimator};
 use crate::error::CliError;
-use crate::output::{Summary, write_atomically, write_estimates};
+use crate::output::{Summary, write_atomically, write_estimates_at};
 use crate::progress::Progress;
-use crate::scenario::{LoadedConfig, Scenario, load_config};
+use crate::scenario::{EstimatesCsv, LoadedConfig, Scenario, load_config};
+use crate::table::{Align, Table};
 
 /// One Monte Carlo run: its scenario and every estimator's result.
 struct RunResult {
@@ -31,8 +32,16 @@ fn run_once(cfg: &LoadedConfig, index: u32) -> Result<RunResult, CliError> {
         .config
         .estimators
         .par_iter()
-        .map(|spec| run_estimator(spec, &scenario.rows, &scenario.mag_ref_ned_nt, init))
-        .collect::<Result<Vec<_>, _>>()?;
+        .map(|spec| {
+            let mut run = run_estimator(spec, &scenario.rows, &scenario.mag_ref_ned_nt, init)?;
+            if index > 0 {
+                // Only run 0 is written and plotted; the others give their statistics.
+                run.estimates = Vec::new();
+                run.errors = Vec::new();
+            }
+            Ok(run)
+        })
+        .collect::<Result<Vec<_>, CliError>>()?;
     Ok(RunResult { scenario, runs, estimators_s: started.elapsed().as_secs_f64() })
 }
 
@@ -62,15 +71,22 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     }
     let out = &args.out;
     let o = &cfg.config.output;
-    let writes: Vec<Box<dyn Fn() -> Result<(), CliError> + Send + Sync + '_>> = first
-        .runs
-        .iter()
-        .filter(|_| o.estimates_csv)
-        .map(|r| {
+    let with_csv: Vec<usize> = match o.estimates_csv {
+        EstimatesCsv::All => (0..first.runs.len()).collect(),
+        EstimatesCsv::Plotted => crate::plots::plotted(&first.runs),
+        EstimatesCsv::None => Vec::new(),
+    };
+    let writes: Vec<Box<dyn Fn() -> Result<(), CliError> + Send + Sync + '_>> = with_csv
+        .into_iter()
+        .map(|k| {
+            let r = &first.runs[k];
             let path = out.join(format!("estimates_{}.csv", r.label));
             let rows = &first.scenario.rows;
-            Box::new(move || write_atomically(&path, |w| write_estimates(w, rows, &r.estimates)))
-                as Box<dyn Fn() -> Result<(), CliError> + Send + Sync>
+            Box::new(move || {
+                write_atomically(&path, |w| {
+                    write_estimates_at(w, rows, &r.estimates, &r.errors, args.precision)
+                })
+            }) as Box<dyn Fn() -> Result<(), CliError> + Send + Sync>
         })
         .chain(o.plots.then(|| {
             Box::new(|| crate::plots::write_all(out, &first.scenario, &first.runs))
@@ -135,40 +151,55 @@ fn print_table(cfg: &LoadedConfig, r: &RunResult, n_runs: u32) {
         s.rows.last().map_or(0.0, |r| r.t_s) / 60.0,
         n_runs
     );
-    println!(
-        "{:<16} {:>9} {:>9} {:>9} {:>9} | {:>9} {:>9} {:>9} {:>9} | {:>8} {:>8}",
-        "estimator",
-        "roll",
-        "pitch",
-        "yaw",
-        "total",
-        "max roll",
-        "max pitch",
-        "max yaw",
-        "max total",
-        "rejected",
-        "ns/step"
-    );
-    println!("{:<16} {:>39} | {:>39} |", "", "RMSE (deg)", "max |error| (deg)");
-    for run in &r.runs {
-        let Some(st) = run.stats else { continue };
-        let (e, m) = (st.rmse(), st.max_abs());
-        println!(
-            "{:<16} {:>9.3} {:>9.3} {:>9.3} {:>9.3} | {:>9.3} {:>9.3} {:>9.3} {:>9.3} | {:>8} {:>8.1}",
-            run.label,
-            e.roll,
-            e.pitch,
-            e.yaw,
-            e.total,
-            m.roll,
-            m.pitch,
-            m.yaw,
-            m.total,
-            run.rejected_samples,
-            run.ns_per_step
-        );
-    }
+    print!("{}", error_table(&r.runs));
     if n_runs > 1 {
         println!("(table: run 0; summary.json also has rmse_deg_mean and rmse_deg_std over all runs)");
+    }
+}
+
+/// The table of errors of estimator runs (those with truth): RMSE and largest error per axis,
+/// rejected samples and time per step, columns as wide as the longest label.
+pub fn error_table(runs: &[EstimatorRun]) -> String {
+    let axes =
+        [("roll", Align::Right), ("pitch", Align::Right), ("yaw", Align::Right), ("total", Align::Right)];
+    let mut t = Table::new()
+        .block("", &[("estimator", Align::Left)])
+        .block("RMSE (deg)", &axes)
+        .block("max |error| (deg)", &axes)
+        .block("", &[("rejected", Align::Right), ("ns/step", Align::Right)]);
+    for run in runs {
+        let Some(st) = run.stats else { continue };
+        let (e, m) = (st.rmse(), st.max_abs());
+        let mut cells = vec![run.label.clone()];
+        cells.extend(
+            [e.roll, e.pitch, e.yaw, e.total, m.roll, m.pitch, m.yaw, m.total].map(|x| format!("{x:.3}")),
+        );
+        cells.extend([run.rejected_samples.to_string(), format!("{:.1}", run.ns_per_step)]);
+        t.row(cells);
+    }
+    t.render()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::metrics::{AttitudeError, ErrorStats};
+    use crate::table::{LONG_LABEL, assert_aligned};
+
+    #[test]
+    fn the_error_table_lines_up_with_a_40_character_label() {
+        let mut stats = ErrorStats::default();
+        stats.add(&AttitudeError { roll_deg: 1.0, pitch_deg: -20.0, yaw_deg: 170.0, total_deg: 171.0 });
+        let run = |label: &str| EstimatorRun {
+            label: label.into(),
+            estimates: Vec::new(),
+            stats: Some(stats),
+            errors: Vec::new(),
+            rejected_samples: 12,
+            ns_per_step: 1234.5,
+        };
+        let text = error_table(&[run("gyro-only"), run(LONG_LABEL), run("pi-slerp")]);
+        assert_aligned(&text, 0);
+        assert!(text.lines().nth(3).unwrap().starts_with(LONG_LABEL), "{text}");
     }
 }

@@ -105,9 +105,9 @@ pub struct OutputSection {
     /// Write the PNG plots (default true).
     #[serde(default = "yes")]
     pub plots: bool,
-    /// Write `estimates_<name>.csv` (default true).
-    #[serde(default = "yes")]
-    pub estimates_csv: bool,
+    /// Which `estimates_<label>.csv` to write (default: those of the plotted estimators).
+    #[serde(default)]
+    pub estimates_csv: EstimatesCsv,
 }
 
 fn yes() -> bool {
@@ -116,7 +116,45 @@ fn yes() -> bool {
 
 impl Default for OutputSection {
     fn default() -> Self {
-        Self { plots: true, estimates_csv: true }
+        Self { plots: true, estimates_csv: EstimatesCsv::default() }
+    }
+}
+
+/// `[output] estimates_csv`: which estimators get an `estimates_<label>.csv`. summary.json
+/// always has every estimator.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum EstimatesCsv {
+    /// Every estimator of the run (`"all"`, or `true`).
+    All,
+    /// Those of the per-axis error plots (`"plotted"`, the default): gyro-only and pi-slerp when
+    /// the run has them, else the first two.
+    #[default]
+    Plotted,
+    /// None (`"none"`, or `false`).
+    None,
+}
+
+impl<'de> Deserialize<'de> for EstimatesCsv {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct Choice;
+        impl serde::de::Visitor<'_> for Choice {
+            type Value = EstimatesCsv;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("\"all\", \"plotted\" or \"none\" (or true for all, false for none)")
+            }
+            fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<EstimatesCsv, E> {
+                Ok(if v { EstimatesCsv::All } else { EstimatesCsv::None })
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<EstimatesCsv, E> {
+                match v {
+                    "all" => Ok(EstimatesCsv::All),
+                    "plotted" => Ok(EstimatesCsv::Plotted),
+                    "none" => Ok(EstimatesCsv::None),
+                    other => Err(E::invalid_value(serde::de::Unexpected::Str(other), &self)),
+                }
+            }
+        }
+        d.deserialize_any(Choice)
     }
 }
 

@@ -4,13 +4,13 @@ use crate::cli::SimulateArgs;
 use crate::error::CliError;
 use crate::output::write_atomically;
 use crate::scenario::load_config;
-use crate::stream::write_stream;
+use crate::stream::write_stream_at;
 
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let cfg = load_config(args.config.as_deref())?;
     let scenario = cfg.scenario(0)?;
-    write_atomically(&args.out, |w| write_stream(&scenario.rows, w))?;
+    write_atomically(&args.out, |w| write_stream_at(&scenario.rows, w, args.precision))?;
     println!(
         "{}: {} samples at {} Hz ({:.0} s), flight `{}`, sensors from {}",
         args.out.display(),

@@ -11,6 +11,7 @@ use std::path::Path;
 
 use glam::{DQuat, DVec3};
 
+use crate::csv_numbers::{ColumnClass, NumberWriter, Precision};
 use crate::error::CliError;
 
 /// One row of a sensor stream, in the project's frames and units.
@@ -198,8 +199,14 @@ pub fn read_stream_file(path: &Path, skip_bad_rows: bool) -> Result<Stream, CliE
     read_stream(std::io::BufReader::new(file), &path.display().to_string(), skip_bad_rows)
 }
 
-/// Writes a stream as CSV with every column its rows carry (the columns of the first row).
-pub fn write_stream(rows: &[StreamRow], mut out: impl Write) -> std::io::Result<()> {
+/// Writes a stream as CSV with every column its rows carry (the columns of the first row), the
+/// numbers in the compact form of [`crate::csv_numbers`].
+pub fn write_stream(rows: &[StreamRow], out: impl Write) -> std::io::Result<()> {
+    write_stream_at(rows, out, Precision::Compact)
+}
+
+/// [`write_stream`] with the numbers at `precision`.
+pub fn write_stream_at(rows: &[StreamRow], mut out: impl Write, precision: Precision) -> std::io::Result<()> {
     let Some(first) = rows.first() else { return Ok(()) };
     let mut header = String::from("t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2");
     if first.mag_nt.is_some() {
@@ -219,31 +226,38 @@ pub fn write_stream(rows: &[StreamRow], mut out: impl Write) -> std::io::Result<
     }
     writeln!(out, "{header}")?;
     let mut line = String::with_capacity(256);
-    let mut buffer = ryu::Buffer::new();
+    let mut numbers = NumberWriter::new(precision);
     for r in rows {
         line.clear();
-        let mut push = |x: f64| {
-            line.push_str(buffer.format(x));
+        let mut push = |class: ColumnClass, x: f64| {
+            numbers.push(&mut line, class, x);
             line.push(',');
         };
-        push(r.t_s);
-        r.gyr_rad_s.to_array().into_iter().for_each(&mut push);
-        r.acc_m_s2.to_array().into_iter().for_each(&mut push);
+        push(ColumnClass::Time, r.t_s);
+        let mut values = r.gyr_rad_s.to_array().into_iter().chain(r.acc_m_s2.to_array()).collect::<Vec<_>>();
         if first.mag_nt.is_some() {
-            r.mag_nt.unwrap_or(DVec3::NAN).to_array().into_iter().for_each(&mut push);
+            values.extend(r.mag_nt.unwrap_or(DVec3::NAN).to_array());
         }
         if first.airspeed_m_s.is_some() {
-            push(r.airspeed_m_s.unwrap_or(f64::NAN));
+            values.push(r.airspeed_m_s.unwrap_or(f64::NAN));
         }
+        values.into_iter().for_each(|x| push(ColumnClass::Value, x));
         if first.position.is_some() {
-            r.position.unwrap_or([f64::NAN; 3]).into_iter().for_each(&mut push);
+            let [lat, lon, alt] = r.position.unwrap_or([f64::NAN; 3]);
+            push(ColumnClass::Degrees, lat);
+            push(ColumnClass::Degrees, lon);
+            push(ColumnClass::Value, alt);
         }
         if first.truth.is_some() {
             let q = pislerp_quat::canonical(r.truth.unwrap_or(DQuat::NAN));
-            [q.w, q.x, q.y, q.z].into_iter().for_each(&mut push);
+            [q.w, q.x, q.y, q.z].into_iter().for_each(|x| push(ColumnClass::Quaternion, x));
         }
         if first.vel_ned_m_s.is_some() {
-            r.vel_ned_m_s.unwrap_or(DVec3::NAN).to_array().into_iter().for_each(&mut push);
+            r.vel_ned_m_s
+                .unwrap_or(DVec3::NAN)
+                .to_array()
+                .into_iter()
+                .for_each(|x| push(ColumnClass::Value, x));
         }
         line.pop();
         line.push('\n');

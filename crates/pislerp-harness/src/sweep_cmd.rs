@@ -38,6 +38,7 @@ use crate::output::write_atomically;
 use crate::progress::Progress;
 use crate::scenario::{LoadedConfig, load_config};
 use crate::sweep_grid::{Grid, value_text};
+use crate::table::{Align, Table};
 
 /// Most estimator runs (parameter sets x trials and flights) without an explicit `--max-runs`.
 pub const DEFAULT_MAX_RUNS: u64 = 1000;
@@ -401,32 +402,21 @@ fn report(grid: &Grid, result: &SweepResult, best: Option<usize>) -> String {
     // Non-finite means last (a NaN's sign is not reliable for total_cmp).
     let key = |k: usize| Some(result.mean(k)).filter(|m| m.is_finite()).unwrap_or(f64::INFINITY);
     order.sort_by(|a, b| key(*a).total_cmp(&key(*b)).then(a.cmp(b)));
-    let widths: Vec<usize> = grid
-        .axes
-        .iter()
-        .map(|a| a.values.iter().map(|v| value_text(v).len()).chain([a.name.len()]).max().unwrap_or(1))
-        .collect();
-    out.push_str(&format!("{:>4}", "rank"));
-    for (a, w) in grid.axes.iter().zip(&widths) {
-        out.push_str(&format!(" {:>w$}", a.name));
-    }
-    out.push_str(" | mean total RMSE (deg)");
+    let mut first = vec![("rank", Align::Right)];
+    first.extend(grid.axes.iter().map(|a| (a.name.as_str(), Align::Right)));
+    let mut t = Table::new().block("", &first).block("", &[("mean total RMSE (deg)", Align::Right)]);
     for i in &shown {
-        out.push_str(&format!(" | {}", result.groups[*i].0));
+        t = t.block("", &[(result.groups[*i].0.as_str(), Align::Right)]);
     }
-    out.push('\n');
     for (rank, k) in order.iter().take(10).enumerate() {
-        out.push_str(&format!("{:>4}", rank + 1));
-        for (v, w) in grid.values(*k).into_iter().zip(&widths) {
-            out.push_str(&format!(" {:>w$}", value_text(v)));
-        }
-        out.push_str(&format!(" | {:>21.3}", result.mean(*k)));
+        let mut cells = vec![(rank + 1).to_string()];
+        cells.extend(grid.values(*k).into_iter().map(value_text));
+        cells.push(format!("{:.3}", result.mean(*k)));
         let g = result.group_means(*k);
-        for i in &shown {
-            out.push_str(&format!(" | {:>w$.3}", g[*i].1, w = g[*i].0.len()));
-        }
-        out.push('\n');
+        cells.extend(shown.iter().map(|i| format!("{:.3}", g[*i].1)));
+        t.row(cells);
     }
+    out.push_str(&t.render());
     if order.len() > 10 {
         out.push_str(&format!("(the 10 best of {} parameter sets; every one in grid.csv)\n", order.len()));
     }
@@ -497,5 +487,14 @@ mod tests {
         assert!(text.starts_with("best common parameter set (lowest mean over 3 trials/flights): beta_rad_s = 0.1, use_mag = true: mean total RMSE 3.500 deg (groups: first 3.500, rest 3.500)"), "{text}");
         let ranks: Vec<&str> = text.lines().skip(2).map(|l| l.split_whitespace().nth(1).unwrap()).collect();
         assert_eq!(ranks, ["0.1", "0.05", "0.05", "0.1"], "{text}");
+    }
+
+    #[test]
+    fn the_report_table_lines_up_with_a_40_character_group() {
+        let (g, mut r) = tiny();
+        r.groups[0].0 = crate::table::LONG_LABEL.into();
+        let text = report(&g, &r, r.best());
+        crate::table::assert_aligned(&text, 1);
+        assert!(text.lines().nth(1).unwrap().contains(crate::table::LONG_LABEL), "{text}");
     }
 }
