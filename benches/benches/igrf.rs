@@ -1,6 +1,6 @@
 //! pislerp-igrf benches: one field evaluation (IGRF-14 degree 13, WMM2025 degree 12; f64 and
-//! f32), the cached lookup (f64 and f32), and the `world_magnetic_model` crate (WMM2025, f32, main field) at
-//! the same points as a peer. Seeded points: geodetic latitude uniform in sin(lat), longitude
+//! f32), the cached lookup (f64 and f32), and the `world_magnetic_model` crate 1.2025 (WMM2025, f32,
+//! main field) at the same points as a peer. Seeded points: geodetic latitude uniform in sin(lat), longitude
 //! uniform, height 0-850 km (the peer's limit); one date (2026.3), so every evaluator's time
 //! interpolation is done once, as in an estimator's steady state (each call still does the
 //! whole per-point work: geodetic conversion, trigonometry, Legendre recursion, sums, rotation).
