@@ -38,31 +38,22 @@ fn csv_files(dir: &Path) -> Vec<String> {
 
 const FIVE: &str = "[[estimators]]\nname = \"gyro-only\"\n[[estimators]]\nname = \"pi-slerp\"\n[[estimators]]\nname = \"pi-slerp\"\nlabel = \"pi-slerp-paper\"\npreset = \"paper\"\n[[estimators]]\nname = \"mahony\"\n[[estimators]]\nname = \"madgwick\"\n";
 
+/// The estimate CSVs of [`FIVE`] with `estimates_csv = "all"`.
+const ALL: [&str; 5] = [
+    "estimates_gyro-only.csv",
+    "estimates_madgwick.csv",
+    "estimates_mahony.csv",
+    "estimates_pi-slerp-paper.csv",
+    "estimates_pi-slerp.csv",
+];
+
 #[test]
 fn estimates_csv_chooses_the_files_and_the_summary_stays_complete() {
     for (choice, expected) in [
         ("", vec!["estimates_gyro-only.csv", "estimates_pi-slerp.csv"]),
         ("estimates_csv = \"plotted\"\n", vec!["estimates_gyro-only.csv", "estimates_pi-slerp.csv"]),
-        (
-            "estimates_csv = \"all\"\n",
-            vec![
-                "estimates_gyro-only.csv",
-                "estimates_madgwick.csv",
-                "estimates_mahony.csv",
-                "estimates_pi-slerp-paper.csv",
-                "estimates_pi-slerp.csv",
-            ],
-        ),
-        (
-            "estimates_csv = true\n",
-            vec![
-                "estimates_gyro-only.csv",
-                "estimates_madgwick.csv",
-                "estimates_mahony.csv",
-                "estimates_pi-slerp-paper.csv",
-                "estimates_pi-slerp.csv",
-            ],
-        ),
+        ("estimates_csv = \"all\"\n", ALL.to_vec()),
+        ("estimates_csv = true\n", ALL.to_vec()),
         ("estimates_csv = \"none\"\n", vec![]),
         ("estimates_csv = false\n", vec![]),
     ] {
