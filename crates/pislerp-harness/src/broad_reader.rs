@@ -93,6 +93,9 @@ pub fn parse_trial(bytes: &[u8], name: &str, file: &str) -> Result<BroadTrial, C
                 position: None,
                 truth,
                 vel_ned_m_s: None,
+                reference: None,
+                gps_vel_ned_m_s: None,
+                decimal_year: None,
             }
         })
         .collect();

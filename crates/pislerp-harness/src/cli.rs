@@ -32,6 +32,9 @@ pub enum Command {
     /// A parameter grid of one estimator over BROAD trials and/or simulated flights: the best
     /// common parameter set, the whole grid as CSV and as a heat map.
     Sweep(SweepArgs),
+    /// A flight log converted to a sensor-stream CSV: PX4 ULog, or any CSV through a column map.
+    #[command(subcommand)]
+    Import(ImportCommand),
 }
 
 /// The whole scenario: flight truth, sensors, every configured estimator, metrics and plots.
@@ -76,7 +79,8 @@ pub struct EstimateArgs {
     /// Estimate CSV to write.
     #[arg(long)]
     pub out: PathBuf,
-    /// summary.json to write (errors included when the stream has truth columns).
+    /// summary.json to write (errors included when the stream has truth columns, or `ref_q*`
+    /// columns: against the log's estimator, `"reference": "log"`).
     #[arg(long)]
     pub summary: Option<PathBuf>,
     /// Skip rows that do not parse (each reported on stderr and counted in `rejected_samples`)
@@ -87,6 +91,14 @@ pub struct EstimateArgs {
     /// magnetometer sample. Default: off.
     #[arg(long)]
     pub init_from_truth: bool,
+    /// Score only the rows with START <= t_s <= END, s (`30:120`; an open end: `30:`, `:120`).
+    /// Default: every row.
+    #[arg(long)]
+    pub window: Option<String>,
+    /// Directory for error_roll.png, error_pitch.png and error_yaw.png against the reference
+    /// (truth, or the log's estimator). Default: no plots.
+    #[arg(long)]
+    pub plots: Option<PathBuf>,
 }
 
 /// Geomagnetic field at one point, or at every point of a CSV.
@@ -151,4 +163,50 @@ pub struct SweepArgs {
     /// trials, to check a tuned set). Default: the grid's.
     #[arg(long)]
     pub broad: Option<PathBuf>,
+}
+
+/// The log formats `pislerp import` reads.
+#[derive(Debug, Subcommand)]
+pub enum ImportCommand {
+    /// A PX4 ULog file (`.ulg`): IMU, magnetometer, airspeed, GNSS and EKF2's attitude (as the
+    /// `ref_q*` reference columns).
+    Ulog(ImportUlogArgs),
+    /// Any CSV log, through a map file naming its columns, units and axes (examples in
+    /// configs/import/).
+    Csv(ImportCsvArgs),
+}
+
+/// `pislerp import ulog FILE.ulg --out STREAM.csv`.
+#[derive(Debug, Args)]
+pub struct ImportUlogArgs {
+    /// The ULog file.
+    pub file: PathBuf,
+    /// Sensor-stream CSV to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// First time to keep, s since boot (the log's clock). Default: the log's start.
+    #[arg(long = "start-s", allow_negative_numbers = true)]
+    pub start_s: Option<f64>,
+    /// Last time to keep, s since boot. Default: the log's end.
+    #[arg(long = "end-s", allow_negative_numbers = true)]
+    pub end_s: Option<f64>,
+}
+
+/// `pislerp import csv FILE --map MAP.toml --out STREAM.csv`.
+#[derive(Debug, Args)]
+pub struct ImportCsvArgs {
+    /// The CSV log (the IMU's file; other sensors may name their own files in the map).
+    pub file: PathBuf,
+    /// The column map (TOML; keys in configs/import/README.md).
+    #[arg(long)]
+    pub map: PathBuf,
+    /// Sensor-stream CSV to write.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// First time to keep, s on the log's clock (after the map's time unit). Default: the start.
+    #[arg(long = "start-s", allow_negative_numbers = true)]
+    pub start_s: Option<f64>,
+    /// Last time to keep, s. Default: the end.
+    #[arg(long = "end-s", allow_negative_numbers = true)]
+    pub end_s: Option<f64>,
 }

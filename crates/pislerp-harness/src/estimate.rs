@@ -11,6 +11,7 @@ use crate::error::CliError;
 use crate::estimators::EstimatorSpec;
 use crate::output::{Summary, write_atomically, write_estimates};
 use crate::reference::{FieldConfig, reference_field};
+use crate::scoring::{TimeWindow, score};
 use crate::stream::read_stream_file;
 
 /// The `--config` file of `pislerp estimate`: the estimator's parameters as one `[estimator]`
@@ -94,19 +95,56 @@ pub fn run(args: &EstimateArgs) -> Result<(), CliError> {
     };
     let mag_ref = reference_field(&stream.rows, args.date.as_deref(), field.as_ref())
         .map_err(|e| CliError::new(format!("{}: {}", args.input.display(), e.message)))?;
-    let run = run_estimator(&spec, &stream.rows, &mag_ref, init)?;
+    let window = match &args.window {
+        Some(w) => TimeWindow::parse(w).map_err(CliError::new)?,
+        None => TimeWindow::default(),
+    };
+    let mut run = run_estimator(&spec, &stream.rows, &mag_ref, init)?;
     write_atomically(&args.out, |w| write_estimates(w, &stream.rows, &run.estimates))?;
+    let scored = score(&stream.rows, &run.estimates, window);
+    if let Some(s) = &scored {
+        if s.stats.count() == 0 {
+            return Err(CliError::new(format!(
+                "{}: no row to score {} inside --window {}",
+                args.input.display(),
+                s.kind.against(),
+                args.window.as_deref().unwrap_or(":")
+            )));
+        }
+        run.stats = Some(s.stats);
+    }
     let skipped = stream.skipped.len() as u64;
     if let Some(summary_path) = &args.summary {
-        Summary::from_runs(stream.rows.len() as u64, std::slice::from_ref(&run), skipped)
-            .write(summary_path)?;
+        let mut summary = Summary::from_runs(stream.rows.len() as u64, std::slice::from_ref(&run), skipped);
+        summary.reference = scored.as_ref().map(|s| s.kind.json_name());
+        summary.write(summary_path)?;
+    }
+    if let (Some(dir), Some(s)) = (&args.plots, &scored) {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| CliError::new(format!("{}: cannot create: {e}", dir.display())))?;
+        crate::plots::write_error_plots(dir, &stream.rows, &[(run.label.as_str(), s)])?;
+    } else if let Some(dir) = &args.plots {
+        return Err(CliError::new(format!(
+            "{}: --plots {}: the stream has no true_q* or ref_q* columns to plot errors against",
+            args.input.display(),
+            dir.display()
+        )));
     }
     let rejected = run.rejected_samples + skipped;
-    match run.stats {
+    match &scored {
         Some(s) => {
-            let (r, m) = (s.rmse(), s.max_abs());
+            let (r, m) = (s.stats.rmse(), s.stats.max_abs());
+            let scope = if args.window.is_some() || s.stats.count() < stream.rows.len() as u64 {
+                format!(" ({} rows scored)", s.stats.count())
+            } else {
+                String::new()
+            };
+            let against = match s.kind {
+                crate::scoring::ReferenceKind::Truth => String::new(),
+                kind => format!(" {}", kind.against()),
+            };
             println!(
-                "{}: {} samples, {} rejected; RMSE roll {:.3} pitch {:.3} yaw {:.3} total {:.3} deg; max total {:.3} deg",
+                "{}: {} samples, {} rejected; RMSE{against}{scope} roll {:.3} pitch {:.3} yaw {:.3} total {:.3} deg; max total {:.3} deg",
                 run.label,
                 stream.rows.len(),
                 rejected,
@@ -118,7 +156,7 @@ pub fn run(args: &EstimateArgs) -> Result<(), CliError> {
             );
         }
         None => println!(
-            "{}: {} samples, {} rejected (no truth columns: no errors)",
+            "{}: {} samples, {} rejected (no truth or reference columns: no errors)",
             run.label,
             stream.rows.len(),
             rejected

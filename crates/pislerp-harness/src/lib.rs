@@ -2,12 +2,12 @@
 //!
 //! It composes the other crates of the workspace (flight truth, geomagnetic model, sensor
 //! simulator, estimators) into the commands of `CONVENTIONS.md`: `run`, `simulate`, `estimate`,
-//! `field`, `broad` and `sweep`. The command-line grammar lives in [`cli`]; each command's job in
+//! `field`, `broad`, `sweep` and `import`. The command-line grammar lives in [`cli`]; each command's job in
 //! its own module, dispatched by [`dispatch`].
 //!
 //! Depends on: `pislerp-flight`, `pislerp-sensors`, `pislerp-igrf`, `pislerp-estimator` and
 //! `pislerp-quat` (the scenario's parts), `clap` (arguments), `csv` and `ryu` (streams, point files), `matfile`
-//! (BROAD trials, MATLAB v5),
+//! (BROAD trials, MATLAB v5), `px4-ulog` (PX4 flight logs),
 //! `serde`, `serde_json` and `toml` (configs, summaries), `rayon` (parallel runs), `indicatif`
 //! (progress) and `plotters` (PNG plots).
 
@@ -20,6 +20,7 @@ pub mod error;
 pub mod estimate;
 pub mod estimators;
 pub mod field;
+pub mod import;
 pub mod metrics;
 pub mod output;
 pub mod plots;
@@ -27,6 +28,7 @@ pub mod progress;
 pub mod reference;
 pub mod run_cmd;
 pub mod scenario;
+pub mod scoring;
 pub mod simulate_cmd;
 pub mod stream;
 pub mod sweep_cmd;
@@ -47,5 +49,6 @@ pub fn dispatch(command: Option<Command>) -> Result<(), CliError> {
         Some(Command::Field(args)) => field::run(&args),
         Some(Command::Broad(args)) => broad_cmd::run(&args),
         Some(Command::Sweep(args)) => sweep_cmd::run(&args),
+        Some(Command::Import(args)) => import::run(&args),
     }
 }

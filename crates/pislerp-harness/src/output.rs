@@ -102,6 +102,10 @@ pub struct EstimatorSummary {
 pub struct Summary {
     /// Number of samples in the stream.
     pub samples: u64,
+    /// What the errors are against, when there are errors: `"truth"` or `"log"` (the log's own
+    /// estimator; `pislerp estimate` only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub reference: Option<&'static str>,
     /// Entries in configuration order.
     pub estimators: serde_json::Map<String, serde_json::Value>,
 }
@@ -120,7 +124,7 @@ impl Summary {
             };
             estimators.insert(r.label.clone(), serde_json::to_value(s).unwrap_or(serde_json::Value::Null));
         }
-        Self { samples, estimators }
+        Self { samples, reference: None, estimators }
     }
 
     /// Writes it atomically as pretty JSON.

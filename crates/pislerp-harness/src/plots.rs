@@ -13,6 +13,8 @@ use crate::drive::EstimatorRun;
 use crate::error::CliError;
 use crate::metrics::attitude_error;
 use crate::scenario::Scenario;
+use crate::scoring::Scored;
+use crate::stream::StreamRow;
 
 /// DejaVu Sans (Bitstream Vera licence, `assets/DejaVuSans-LICENSE.txt`), embedded so plots have
 /// text on machines without system fonts.
@@ -101,6 +103,40 @@ pub fn write_all(dir: &Path, scenario: &Scenario, runs: &[EstimatorRun]) -> Resu
     }
     track_chart(&dir.join("track.png"), scenario)?;
     histogram_chart(&dir.join("error_histogram.png"), runs, scenario)
+}
+
+/// Writes `error_roll.png`, `error_pitch.png` and `error_yaw.png` into `dir`: each run's error
+/// against its reference (truth or the log's estimator, as scored) over time in seconds; rows
+/// without a scored error are left out.
+pub fn write_error_plots(dir: &Path, rows: &[StreamRow], runs: &[(&str, &Scored)]) -> Result<(), CliError> {
+    let _ = register_font("sans-serif", FontStyle::Normal, FONT);
+    let against = runs.first().map_or("", |(_, s)| s.kind.against());
+    for (axis, name) in [(2, "yaw"), (1, "pitch"), (0, "roll")] {
+        let series: Vec<(String, Vec<(f64, f64)>)> = runs
+            .iter()
+            .map(|(label, scored)| {
+                let points = rows
+                    .iter()
+                    .zip(&scored.errors)
+                    .filter_map(|(r, e)| {
+                        let e = e.as_ref()?;
+                        Some((r.t_s, [e.roll_deg, e.pitch_deg, e.yaw_deg][axis]))
+                    })
+                    .collect();
+                (label.to_string(), points)
+            })
+            .collect();
+        let path = dir.join(format!("error_{name}.png"));
+        line_chart(
+            &path,
+            &format!("{name} error {against}"),
+            "time (s)",
+            &format!("{name} error (deg)"),
+            &series,
+            Layout::TimeSeries,
+        )?;
+    }
+    Ok(())
 }
 
 /// How a series is reduced and scaled before drawing.

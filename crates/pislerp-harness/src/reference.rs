@@ -3,6 +3,8 @@
 //! In order of preference:
 //! 1. the stream's positions (`lat_deg`, `lon_deg`, `alt_m`) and `--date`: the geomagnetic model
 //!    at every row (cached along the track, 1 nT tolerance);
+//!    or, without `--date`, the stream's `decimal_year` column (written by the importers from
+//!    the log's own date);
 //! 2. the `[field]` table of the `--config` file: one position and date for the whole stream;
 //! 3. neither: no reference; the estimators build their own from the first magnetometer samples
 //!    (heading relative to magnetic north).
@@ -50,13 +52,18 @@ pub fn reference_field(
     let model = geomagnetic_model(&model_name).map_err(|e| CliError::new(format!("[field] {e}")))?;
     let mut cache = CachedField::new(&model, 1.0).map_err(|e| CliError::new(e.to_string()))?;
     let has_positions = rows.iter().all(|r| r.position.is_some());
-    match (date, has_positions) {
-        (Some(d), true) => {
-            let year = parse_date(d).map_err(|e| CliError::new(format!("--date {d}: {e}")))?;
+    let dated_rows = has_positions && rows.iter().all(|r| r.decimal_year.is_some());
+    match (date, has_positions, dated_rows) {
+        (Some(_), true, _) | (None, _, true) => {
+            let given = match date {
+                Some(d) => Some(parse_date(d).map_err(|e| CliError::new(format!("--date {d}: {e}")))?),
+                None => None,
+            };
             rows.iter()
                 .enumerate()
                 .map(|(i, r)| {
                     let [lat, lon, alt] = r.position.unwrap_or([0.0; 3]);
+                    let year = given.or(r.decimal_year).unwrap_or(0.0);
                     cache
                         .field(&GeodeticPoint::new(lat, lon, alt), year)
                         .map(|b| Some(DVec3::new(b.north_nt, b.east_nt, b.down_nt)))
@@ -64,10 +71,10 @@ pub fn reference_field(
                 })
                 .collect()
         }
-        (Some(d), false) => Err(CliError::new(format!(
+        (Some(d), false, _) => Err(CliError::new(format!(
             "--date {d}: the stream has no lat_deg, lon_deg, alt_m columns on every row; give the position in the [field] table of --config instead"
         ))),
-        (None, _) => match field {
+        (None, _, false) => match field {
             Some(FieldConfig {
                 lat_deg: Some(lat),
                 lon_deg: Some(lon),

@@ -330,6 +330,9 @@ impl LoadedConfig {
                 position: Some([s.lat_deg, s.lon_deg, s.alt_m]),
                 truth: Some(q),
                 vel_ned_m_s: Some(s.vel_ned_m_s),
+                reference: None,
+                gps_vel_ned_m_s: None,
+                decimal_year: None,
             });
             refs.push(Some(b_ned));
         }

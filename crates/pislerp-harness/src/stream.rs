@@ -32,6 +32,15 @@ pub struct StreamRow {
     pub truth: Option<DQuat>,
     /// True NED velocity, m/s (written by `pislerp simulate`, ignored by the estimators).
     pub vel_ned_m_s: Option<DVec3>,
+    /// A reference attitude that is not truth, body -> NED: an autopilot's own estimate, written
+    /// by the importers (`ref_q*` columns); errors are scored against it when there is no truth.
+    pub reference: Option<DQuat>,
+    /// GNSS NED velocity, m/s (`gps_vel_*` columns, written by the importers, ignored by the
+    /// estimators).
+    pub gps_vel_ned_m_s: Option<DVec3>,
+    /// Date of the row as a decimal year (`decimal_year` column): dates the geomagnetic model
+    /// when `--date` is not given.
+    pub decimal_year: Option<f64>,
 }
 
 /// A row that could not be read, kept when bad rows are skipped.
@@ -72,6 +81,9 @@ struct Columns {
     position: Option<[usize; 3]>,
     truth: Option<[usize; 4]>,
     vel: Option<[usize; 3]>,
+    reference: Option<[usize; 4]>,
+    gps_vel: Option<[usize; 3]>,
+    decimal_year: Option<usize>,
 }
 
 impl Columns {
@@ -108,6 +120,9 @@ impl Columns {
             position: group(&["lat_deg", "lon_deg", "alt_m"])?.map(v3),
             truth: group(&["true_qw", "true_qx", "true_qy", "true_qz"])?.map(|v| [v[0], v[1], v[2], v[3]]),
             vel: group(&["true_vel_n_m_s", "true_vel_e_m_s", "true_vel_d_m_s"])?.map(v3),
+            reference: group(&["ref_qw", "ref_qx", "ref_qy", "ref_qz"])?.map(|v| [v[0], v[1], v[2], v[3]]),
+            gps_vel: group(&["gps_vel_n_m_s", "gps_vel_e_m_s", "gps_vel_d_m_s"])?.map(v3),
+            decimal_year: find("decimal_year"),
         })
     }
 }
@@ -152,6 +167,17 @@ fn parse_row(
             None => None,
         },
         vel_ned_m_s: opt_v3(c.vel)?,
+        reference: match c.reference {
+            // An empty reference means the log's estimator had no attitude for that row.
+            Some([w, ..]) if record.get(w).is_some_and(|t| t.trim().is_empty()) => None,
+            Some([w, x, y, z]) => Some(DQuat::from_xyzw(f(x)?, f(y)?, f(z)?, f(w)?)),
+            None => None,
+        },
+        gps_vel_ned_m_s: opt_v3(c.gps_vel)?,
+        decimal_year: match c.decimal_year {
+            Some(i) => opt_f(i)?,
+            None => None,
+        },
     })
 }
 
@@ -198,56 +224,73 @@ pub fn read_stream_file(path: &Path, skip_bad_rows: bool) -> Result<Stream, CliE
     read_stream(std::io::BufReader::new(file), &path.display().to_string(), skip_bad_rows)
 }
 
-/// Writes a stream as CSV with every column its rows carry (the columns of the first row).
+/// Writes a stream as CSV with every column group that any row carries; a row without a value
+/// of a group leaves its fields empty (read back as "no reading at this row").
 pub fn write_stream(rows: &[StreamRow], mut out: impl Write) -> std::io::Result<()> {
-    let Some(first) = rows.first() else { return Ok(()) };
+    if rows.is_empty() {
+        return Ok(());
+    }
+    let has = |f: fn(&StreamRow) -> bool| rows.iter().any(f);
+    let (mag, airspeed, position) =
+        (has(|r| r.mag_nt.is_some()), has(|r| r.airspeed_m_s.is_some()), has(|r| r.position.is_some()));
+    let (truth, vel, reference) =
+        (has(|r| r.truth.is_some()), has(|r| r.vel_ned_m_s.is_some()), has(|r| r.reference.is_some()));
+    let (gps_vel, year) = (has(|r| r.gps_vel_ned_m_s.is_some()), has(|r| r.decimal_year.is_some()));
     let mut header = String::from("t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2");
-    if first.mag_nt.is_some() {
-        header.push_str(",mag_x_nt,mag_y_nt,mag_z_nt");
-    }
-    if first.airspeed_m_s.is_some() {
-        header.push_str(",airspeed_m_s");
-    }
-    if first.position.is_some() {
-        header.push_str(",lat_deg,lon_deg,alt_m");
-    }
-    if first.truth.is_some() {
-        header.push_str(",true_qw,true_qx,true_qy,true_qz");
-    }
-    if first.vel_ned_m_s.is_some() {
-        header.push_str(",true_vel_n_m_s,true_vel_e_m_s,true_vel_d_m_s");
+    for (on, names) in [
+        (mag, ",mag_x_nt,mag_y_nt,mag_z_nt"),
+        (airspeed, ",airspeed_m_s"),
+        (position, ",lat_deg,lon_deg,alt_m"),
+        (truth, ",true_qw,true_qx,true_qy,true_qz"),
+        (vel, ",true_vel_n_m_s,true_vel_e_m_s,true_vel_d_m_s"),
+        (reference, ",ref_qw,ref_qx,ref_qy,ref_qz"),
+        (gps_vel, ",gps_vel_n_m_s,gps_vel_e_m_s,gps_vel_d_m_s"),
+        (year, ",decimal_year"),
+    ] {
+        if on {
+            header.push_str(names);
+        }
     }
     writeln!(out, "{header}")?;
     let mut line = String::with_capacity(256);
     let mut buffer = ryu::Buffer::new();
+    let quat = |q: DQuat| {
+        let q = pislerp_quat::canonical(q);
+        [q.w, q.x, q.y, q.z]
+    };
     for r in rows {
         line.clear();
-        let mut push = |x: f64| {
-            line.push_str(buffer.format(x));
-            line.push(',');
+        let mut group = |on: bool, values: Option<&[f64]>, width: usize| {
+            push_group(&mut line, &mut buffer, on, values, width);
         };
-        push(r.t_s);
-        r.gyr_rad_s.to_array().into_iter().for_each(&mut push);
-        r.acc_m_s2.to_array().into_iter().for_each(&mut push);
-        if first.mag_nt.is_some() {
-            r.mag_nt.unwrap_or(DVec3::NAN).to_array().into_iter().for_each(&mut push);
-        }
-        if first.airspeed_m_s.is_some() {
-            push(r.airspeed_m_s.unwrap_or(f64::NAN));
-        }
-        if first.position.is_some() {
-            r.position.unwrap_or([f64::NAN; 3]).into_iter().for_each(&mut push);
-        }
-        if first.truth.is_some() {
-            let q = pislerp_quat::canonical(r.truth.unwrap_or(DQuat::NAN));
-            [q.w, q.x, q.y, q.z].into_iter().for_each(&mut push);
-        }
-        if first.vel_ned_m_s.is_some() {
-            r.vel_ned_m_s.unwrap_or(DVec3::NAN).to_array().into_iter().for_each(&mut push);
-        }
+        group(true, Some(&[r.t_s]), 1);
+        group(true, Some(&r.gyr_rad_s.to_array()), 3);
+        group(true, Some(&r.acc_m_s2.to_array()), 3);
+        group(mag, r.mag_nt.map(|v| v.to_array()).as_ref().map(|v| &v[..]), 3);
+        group(airspeed, r.airspeed_m_s.as_ref().map(std::slice::from_ref), 1);
+        group(position, r.position.as_ref().map(|p| &p[..]), 3);
+        group(truth, r.truth.map(quat).as_ref().map(|q| &q[..]), 4);
+        group(vel, r.vel_ned_m_s.map(|v| v.to_array()).as_ref().map(|v| &v[..]), 3);
+        group(reference, r.reference.map(quat).as_ref().map(|q| &q[..]), 4);
+        group(gps_vel, r.gps_vel_ned_m_s.map(|v| v.to_array()).as_ref().map(|v| &v[..]), 3);
+        group(year, r.decimal_year.as_ref().map(std::slice::from_ref), 1);
         line.pop();
         line.push('\n');
         out.write_all(line.as_bytes())?;
     }
     Ok(())
+}
+
+/// Appends one column group and its separators: the values, or `width` empty fields.
+fn push_group(line: &mut String, buffer: &mut ryu::Buffer, on: bool, values: Option<&[f64]>, width: usize) {
+    if !on {
+        return;
+    }
+    match values {
+        Some(v) => v.iter().for_each(|&x| {
+            line.push_str(buffer.format(x));
+            line.push(',');
+        }),
+        None => (0..width).for_each(|_| line.push(',')),
+    }
 }
