@@ -256,7 +256,8 @@ struct Source<'a> {
     file: Option<&'a PathBuf>,
     time: Option<&'a String>,
     select: Option<&'a Select>,
-    columns: Vec<&'a str>,
+    /// `(map key, column)`: the key names the column in errors.
+    columns: Vec<(&'a str, &'a str)>,
 }
 
 /// Reads the files a map names, each once.
@@ -291,7 +292,7 @@ impl Reader<'_> {
         let ix: Vec<usize> = s
             .columns
             .iter()
-            .map(|c| table.index(c, map, &format!("[{}] columns", s.key)))
+            .map(|(key, c)| table.index(c, map, &format!("[{key}] columns")))
             .collect::<Result<_, _>>()?;
         let scale = time_scale(self.time.unit);
         let number = |rec: &csv::StringRecord, line: u64, i: usize| -> Result<Option<f64>, CliError> {
@@ -350,6 +351,11 @@ pub fn read_mapped_csv(file: &Path, map_path: &Path) -> Result<MappedImport, Cli
             )));
         }
     };
+    // Every axis mapping checked before any data is read.
+    let mag_axes = match &map.mag {
+        Some(m) => Some(axes_matrix(m.axes, &map_name, "mag")?),
+        None => None,
+    };
     let mut reader =
         Reader { map_name: map_name.clone(), log: file, delimiter, time: &map.time, tables: HashMap::new() };
     let mut log = SensorLog::default();
@@ -357,8 +363,8 @@ pub fn read_mapped_csv(file: &Path, map_path: &Path) -> Result<MappedImport, Cli
 
     // The IMU: gyro and accelerometer on the rows of the time column.
     let (g, a) = (&map.gyro, &map.acc);
-    let mut columns: Vec<&str> = g.columns.iter().map(String::as_str).collect();
-    columns.extend(a.columns.iter().map(String::as_str));
+    let mut columns: Vec<(&str, &str)> = g.columns.iter().map(|c| ("gyro", c.as_str())).collect();
+    columns.extend(a.columns.iter().map(|c| ("acc", c.as_str())));
     let imu_source =
         Source { key: "time", file: None, time: None, select: map.time.select.as_ref(), columns };
     let (gm, am) = (axes_matrix(g.axes, &map_name, "gyro")?, axes_matrix(a.axes, &map_name, "acc")?);
@@ -388,7 +394,7 @@ pub fn read_mapped_csv(file: &Path, map_path: &Path) -> Result<MappedImport, Cli
 
     let mut mag_counts = None;
     if let Some(m) = &map.mag {
-        let columns = m.columns.iter().map(String::as_str).collect();
+        let columns = m.columns.iter().map(|c| ("mag", c.as_str())).collect();
         let src = Source {
             key: "mag",
             file: m.file.as_ref(),
@@ -396,7 +402,7 @@ pub fn read_mapped_csv(file: &Path, map_path: &Path) -> Result<MappedImport, Cli
             select: m.select.as_ref(),
             columns,
         };
-        let mm = axes_matrix(m.axes, &map_name, "mag")?;
+        let mm = mag_axes.unwrap_or(glam::DMat3::IDENTITY);
         let scale = match m.unit {
             MagUnit::Nt | MagUnit::Counts => 1.0,
             MagUnit::Ut => 1e3,
@@ -415,7 +421,7 @@ pub fn read_mapped_csv(file: &Path, map_path: &Path) -> Result<MappedImport, Cli
             file: s.file.as_ref(),
             time: s.time.as_ref(),
             select: s.select.as_ref(),
-            columns: vec![&s.column],
+            columns: vec![("airspeed", s.column.as_str())],
         };
         let scale = match s.unit {
             SpeedUnit::MS => 1.0,
@@ -426,7 +432,7 @@ pub fn read_mapped_csv(file: &Path, map_path: &Path) -> Result<MappedImport, Cli
         sources.push(("airspeed".into(), s.column.clone()));
     }
     if let Some(p) = &map.position {
-        let columns = p.columns.iter().map(String::as_str).collect();
+        let columns = p.columns.iter().map(|c| ("position", c.as_str())).collect();
         let src = Source {
             key: "position",
             file: p.file.as_ref(),
@@ -475,14 +481,14 @@ fn read_reference(
             "{map}: [reference] axes: a left-handed set; an attitude's body axes must be right-handed"
         )));
     }
-    let (columns, euler_scale): (Vec<&str>, Option<f64>) = match (&r.quaternion, &r.euler, r.unit) {
-        (Some(q), None, _) => (q.iter().map(String::as_str).collect(), None),
+    let (columns, euler_scale): (Vec<(&str, &str)>, Option<f64>) = match (&r.quaternion, &r.euler, r.unit) {
+        (Some(q), None, _) => (q.iter().map(|c| ("reference", c.as_str())).collect(), None),
         (None, Some(e), Some(u)) => {
             let s = match u {
                 AngleUnit::Rad => 1.0,
                 AngleUnit::Deg => std::f64::consts::PI / 180.0,
             };
-            (e.iter().map(String::as_str).collect(), Some(s))
+            (e.iter().map(|c| ("reference", c.as_str())).collect(), Some(s))
         }
         (None, Some(_), None) => {
             return Err(CliError::new(format!(

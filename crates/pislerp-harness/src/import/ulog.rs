@@ -50,7 +50,8 @@ pub struct UlogImport {
 /// Reads a ULog file; errors name the file and what is wrong in one line.
 pub fn read_ulog(path: &Path) -> Result<UlogImport, CliError> {
     let file = path.display().to_string();
-    let parsed = read_file(&file).map_err(|e| {
+    check_magic(path, &file)?;
+    let parsed = parse_without_panic(&file)?.map_err(|e| {
         let why = e.to_string();
         let why = why.lines().next().unwrap_or("unreadable");
         CliError::new(format!("{file}: not a readable PX4 ULog file ({why})"))
@@ -64,6 +65,11 @@ pub fn read_ulog(path: &Path) -> Result<UlogImport, CliError> {
             Some(format!("{file}: a malformed record ({why}); importing the data before it"))
         }
     };
+    if parsed.messages.is_empty() && parsed.completeness.is_incomplete() {
+        return Err(CliError::new(format!(
+            "{file}: the log ends before its first data message (truncated ULog)"
+        )));
+    }
     let topic = |name: &str| parsed.messages.get(name).and_then(|m| m.get(&MultiId::new(0)));
     let mut log = SensorLog::default();
     let mut sources = Vec::new();
@@ -143,6 +149,40 @@ pub fn read_ulog(path: &Path) -> Result<UlogImport, CliError> {
         sources.push(("reference attitude".into(), "vehicle_attitude (EKF2)".into()));
     }
     Ok(UlogImport { log, sources, warning })
+}
+
+/// `px4-ulog`'s parser, with a panic inside it (seen on corrupted records: a slice index out of
+/// range) turned into one error line instead of a crash; its message is kept off stderr.
+fn parse_without_panic(file: &str) -> Result<std::io::Result<px4_ulog::full_parser::ParsedData>, CliError> {
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(|_| {}));
+    let result = std::panic::catch_unwind(|| read_file(file));
+    std::panic::set_hook(previous);
+    result.map_err(|_| CliError::new(format!("{file}: a corrupted record the ULog parser cannot read")))
+}
+
+/// The first bytes of every ULog file: `ULog` and the format's magic.
+const ULOG_MAGIC: [u8; 7] = [b'U', b'L', b'o', b'g', 0x01, 0x12, 0x35];
+
+/// Opens the file and checks its magic, for a one-line error before parsing.
+fn check_magic(path: &Path, file: &str) -> Result<(), CliError> {
+    use std::io::Read;
+    let mut head = Vec::with_capacity(7);
+    std::fs::File::open(path)
+        .and_then(|f| f.take(7).read_to_end(&mut head))
+        .map_err(|e| CliError::new(format!("{file}: cannot read: {e}")))?;
+    if head.len() < ULOG_MAGIC.len() {
+        return Err(CliError::new(format!(
+            "{file}: {} bytes: too short for a ULog file (truncated?)",
+            head.len()
+        )));
+    }
+    if head != ULOG_MAGIC {
+        return Err(CliError::new(format!(
+            "{file}: not a PX4 ULog file (it does not start with the ULog magic `ULog\\x01\\x12\\x35`)"
+        )));
+    }
+    Ok(())
 }
 
 /// The fixes (type >= 3) of a GNSS topic: position, velocity and the date of the first UTC time.
