@@ -53,11 +53,12 @@ fn solve4(mut a: [[f64; 5]; 4]) -> Option<[f64; 4]> {
             return None;
         }
         a.swap(col, pivot);
-        for row in 0..4 {
+        let pivot_row = a[col];
+        for (row, r) in a.iter_mut().enumerate() {
             if row != col {
-                let f = a[row][col] / a[col][col];
-                for k in col..5 {
-                    a[row][k] -= f * a[col][k];
+                let f = r[col] / pivot_row[col];
+                for (x, p) in r.iter_mut().zip(pivot_row).skip(col) {
+                    *x -= f * p;
                 }
             }
         }

@@ -16,7 +16,10 @@
 //!
 //! Times: `timestamp_sample` when the topic has it, else `timestamp`, microseconds since boot,
 //! written as seconds since boot. PX4 logs body rates and specific force in FRD, so no axis
-//! changes.
+//! changes. `sensor_combined.gyro_rad` is the mean rate over the sample's `gyro_integral_dt`,
+//! which is the stream's gyro convention when the topic is logged at the IMU's full rate (both
+//! fixtures are); a log that subsamples it has rows whose gyro covers only the last part of the
+//! interval since the previous row.
 
 use std::collections::HashMap;
 use std::path::Path;
