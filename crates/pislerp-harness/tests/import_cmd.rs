@@ -481,3 +481,65 @@ fn map_mistakes_name_the_key_or_line() {
     ));
     assert!(e.contains("[mag]: axes") && e.contains("name a body axis twice"), "{e}");
 }
+
+#[test]
+fn a_magnetometer_in_counts_is_scaled_to_the_reference_field_after_a_sphere_fit() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let (lat, lon, alt) = (-22.0, -47.9, 850.0);
+    let year = pislerp_igrf::parse_date("2024-06-15").unwrap();
+    let b = pislerp_igrf::GeomagneticModel::igrf14()
+        .field(&pislerp_igrf::GeodeticPoint::new(lat, lon, alt), year)
+        .unwrap();
+    let b_ned = DVec3::new(b.north_nt, b.east_nt, b.down_nt);
+    let (counts_per_nt, hard_iron) = (0.0137, DVec3::new(900.0, -350.0, 610.0));
+    let mut text = String::from("t,gx,gy,gz,ax,ay,az,mx,my,mz,lat,lon,alt\n");
+    for k in 0..1200 {
+        let t = k as f64 * 0.01;
+        // Tumbling through every direction (a calibration dance).
+        let q = DQuat::from_rotation_z(0.9 * t)
+            * DQuat::from_rotation_y(0.5 * t.sin() * 2.5)
+            * DQuat::from_rotation_x(0.37 * t);
+        let m = q.conjugate() * b_ned * counts_per_nt + hard_iron;
+        let a = q.conjugate() * DVec3::new(0.0, 0.0, -G);
+        text.push_str(&format!(
+            "{t},0,0,0,{},{},{},{},{},{},{lat},{lon},{alt}\n",
+            a.x, a.y, a.z, m.x, m.y, m.z
+        ));
+    }
+    std::fs::write(d.join("log.csv"), text).unwrap();
+    let map = "date = \"2024-06-15\"\n[time]\ncolumn = \"t\"\nunit = \"s\"\n[gyro]\ncolumns = [\"gx\", \"gy\", \"gz\"]\nunit = \"rad/s\"\n[acc]\ncolumns = [\"ax\", \"ay\", \"az\"]\nunit = \"m/s2\"\n[mag]\ncolumns = [\"mx\", \"my\", \"mz\"]\nunit = \"counts\"\n[position]\ncolumns = [\"lat\", \"lon\", \"alt\"]\nlat_lon_unit = \"deg\"\nalt_unit = \"m\"\n";
+    std::fs::write(d.join("map.toml"), map).unwrap();
+    let out = d.join("o.csv");
+    let stdout = run_ok(&[
+        "import",
+        "csv",
+        d.join("log.csv").to_str().unwrap(),
+        "--map",
+        d.join("map.toml").to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(stdout.contains("magnetometer in counts: sphere fit radius"), "{stdout}");
+    let rows = read_stream_file(&out, false).unwrap().rows;
+    // Scaled to nT with the hard iron kept (scaled): |m - h / (counts per nT)| is the field.
+    for r in &rows {
+        let m = r.mag_nt.unwrap() - hard_iron / counts_per_nt;
+        assert!((m.length() / b.total_nt - 1.0).abs() < 1e-6, "{} vs {}", m.length(), b.total_nt);
+    }
+    // Without positions and [field], one clear line.
+    let bare: String = map.split("[position]").next().unwrap().to_string();
+    std::fs::write(d.join("bare.toml"), bare).unwrap();
+    let o = pislerp()
+        .args([
+            "import",
+            "csv",
+            d.join("log.csv").to_str().unwrap(),
+            "--map",
+            d.join("bare.toml").to_str().unwrap(),
+        ])
+        .args(["--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(one_error_line(&o).contains("unit \"counts\" needs the reference field's strength"));
+}
