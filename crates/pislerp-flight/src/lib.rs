@@ -7,6 +7,11 @@
 //! sideslip and load factor come out of the aerodynamics. Also an importer for X-Plane's
 //! `Data.txt` output that derives the same truth stream.
 //!
+//! Beyond the Aerosonde in the air: two more airframes scaled from it ([`airframes`]: a 1.5 kg
+//! trainer at 15 m/s, an 8 kg fast airframe at 40 m/s), a kinematic ground phase ([`ground`]:
+//! idle, taxi, take-off roll and rotation, landing roll-out) handed to and from the 6-DOF at
+//! lift-off and touchdown, and engine vibration on the IMU ([`engine`]), reported beside the truth.
+//!
 //! Output: [`TruthSample`] per sample (time, attitude body FRD -> NED, body rates, specific force,
 //! air-relative velocity, NED velocity, WGS84 position).
 //!

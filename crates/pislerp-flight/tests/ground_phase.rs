@@ -225,3 +225,17 @@ fn ground_segments_in_the_wrong_place_are_named() {
     .to_string();
     assert!(e.contains("mass_kg"), "{e}");
 }
+
+#[test]
+fn a_15_m_s_wind_circuit_flies() {
+    // Take-off into a 15 m/s headwind and a circuit in it (the taxi runs across it).
+    let s = fly(&circuit("aerosonde", "north_m_s = -15.0\nturbulence = \"moderate\"", ""));
+    let (lift, touch) = hand_overs(&s);
+    let ground_speed = s[lift].vel_ned_m_s.length();
+    eprintln!(
+        "15 m/s headwind: lift-off at {ground_speed:.1} m/s ground speed, {:.1} m/s airspeed",
+        s[lift].airspeed_m_s()
+    );
+    assert!(ground_speed < 10.0 && s[lift].airspeed_m_s() > 19.0, "{ground_speed}");
+    assert!(s[touch..].iter().all(|x| x.on_ground) && s.last().unwrap().vel_ned_m_s == DVec3::ZERO);
+}
