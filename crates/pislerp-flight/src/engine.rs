@@ -15,7 +15,11 @@
 //! not depend on the throttle (documented simplification). The signal is taken at the sample
 //! instants (a MEMS part sampling without an anti-alias filter below the output rate), so a
 //! 50-150 Hz vibration appears aliased at the output rate: at 60 Hz output a 100 Hz shaft shows at
-//! |100 - 2 x 60| = 20 Hz. It is reported in [`crate::TruthSample::vibration_acc_m_s2`] and
+//! |100 - 2 x 60| = 20 Hz. A shaft frequency at a multiple of the output rate aliases to 0 Hz: a
+//! constant offset on the gyro (a 1 deg/s vibration at 60 Hz idle with 60 Hz output drifts an
+//! integrated heading by up to 1 deg/s), which is what a real IMU sampled in step with its motor
+//! shows, but a rare coincidence; pick `idle_hz` off the multiples of the rate unless that is the
+//! point. It is reported in [`crate::TruthSample::vibration_acc_m_s2`] and
 //! [`crate::TruthSample::vibration_gyro_rad_s`] and is *not* part of the attitude, body rates or
 //! specific force of the truth: a sensor simulation adds it to the ideal readings. Plausible
 //! figures for a small electric or glow engine: 0.5-3 m/s^2 and 0.01-0.05 rad/s (0.6-3 deg/s) at
