@@ -499,7 +499,9 @@ fn fixed_wing_rests_with_a_low_airspeed() {
     let bias = DVec3::new(0.01, 0.0, -0.01);
     let samples: Vec<_> =
         stationary(q, 20.0, 100.0, bias).into_iter().map(|(s, t)| (s.with_airspeed(-1.5), t)).collect();
-    let mut f = PiSlerp::<f64>::new(PiSlerpParams::fixed_wing(), 0.01, given(q)).unwrap();
+    // The quick rest (2 s bias estimate) so that 20 s suffice; the airspeed rule is the same.
+    let p = PiSlerpParams { rest: Some(RestDetection::quick()), ..PiSlerpParams::fixed_wing() };
+    let mut f = PiSlerp::<f64>::new(p, 0.01, given(q)).unwrap();
     run(&mut f, &samples);
     assert!(f.status().at_rest);
     assert!((f.gyro_bias_rad_s() - bias).length() < 1e-4);
@@ -869,15 +871,15 @@ fn calm_cruise_is_never_rest() {
     assert!(rested, "without the airspeed condition the slow turn should look like rest");
 }
 
-/// A flight that starts on the ground: 60 s at rest with the pitot reading 1 m/s, where rest
-/// detection learns a 0.5 deg/s gyro bias, then 5 minutes of the slow turn of
+/// A flight that starts on the ground: 6 minutes at rest with the pitot reading 1 m/s, where rest
+/// detection learns a 0.5 deg/s gyro bias (its 60 s estimate), then 5 minutes of the slow turn of
 /// [`calm_cruise_is_never_rest`] at 25 m/s. The bias learnt on the ground is kept in flight (the
 /// PI integral refines it, no rest needed): within 0.05 deg/s at the end. Judged without the
 /// airspeed, the turn is taken as rest and its rate (1.1 deg/s) learnt as bias.
 #[test]
 fn bias_learnt_on_the_ground_is_kept_in_flight() {
     let bias = DVec3::new(0.5f64.to_radians(), 0.2f64.to_radians(), -0.3f64.to_radians());
-    let ground: Vec<_> = stationary(turn_start(0.05), 60.0, 60.0, bias)
+    let ground: Vec<_> = stationary(turn_start(0.05), 360.0, 60.0, bias)
         .into_iter()
         .map(|(s, q)| (s.with_airspeed(1.0), q))
         .collect();

@@ -35,6 +35,7 @@ fn every_sample_params() -> PiSlerpParams {
             bias_tau_s: 2.0,
             max_airspeed_m_s: 5.0,
             needs_airspeed: false,
+            heading_at_rest: true,
         }),
         hard_iron: Some(HardIron {
             window_s: 600.0,

@@ -103,6 +103,10 @@ pub struct PiSlerpSpec {
     pub rest_max_airspeed_m_s: Option<f64>,
     /// Rest detection: whether rest needs an airspeed reading (fixed-wing `true`, hand-held `false`).
     pub rest_needs_airspeed: Option<bool>,
+    /// Rest detection: correction time constant at rest, s.
+    pub rest_tau_s: Option<f64>,
+    /// Rest detection: time constant of the bias estimate at rest, s.
+    pub rest_bias_tau_s: Option<f64>,
     /// Hard-iron estimation on/off.
     pub hard_iron: Option<bool>,
     /// Hard-iron fit: time constant of its averages, s.
@@ -356,6 +360,12 @@ impl EstimatorSpec {
             }
             if let Some(v) = spec.rest_needs_airspeed {
                 r.needs_airspeed = v;
+            }
+            if let Some(v) = spec.rest_tau_s {
+                r.tau_s = v;
+            }
+            if let Some(v) = spec.rest_bias_tau_s {
+                r.bias_tau_s = v;
             }
         }
         set_zero_off(&mut p.acc_lowpass_tau_s, spec.acc_lowpass_tau_s);

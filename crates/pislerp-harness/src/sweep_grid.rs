@@ -61,6 +61,8 @@ pub fn valid_parameters(kind: &str) -> &'static [&'static str] {
             "rest",
             "rest_max_airspeed_m_s",
             "rest_needs_airspeed",
+            "rest_tau_s",
+            "rest_bias_tau_s",
             "hard_iron",
             "hard_iron_window_s",
             "hard_iron_min_spread",

@@ -803,8 +803,14 @@ impl<R: Real> PiSlerp<R> {
             // Rate- and error-dependent correction (improvements, `adaptive_gain.rs`).
             adapted_gains(&mut self.state, e_ned, gyr, motion.is_some(), k)
         };
-        // The heading part (earth z) with its own time constant (`heading_tau_s`).
-        let h = if at_rest { R::ONE } else { k.heading_ratio };
+        // The heading part (earth z) with its own time constant (`heading_tau_s`). At rest the
+        // heading keeps its flight fraction unless `RestDetection::heading_at_rest`: rest says
+        // nothing of the magnetometer's calibration.
+        let h = match (at_rest, k.rest_heading) {
+            (true, true) => R::ONE,
+            (true, false) if k.kp_rest > R::ZERO => k.kp * k.heading_ratio / k.kp_rest,
+            _ => k.heading_ratio,
+        };
         let mut c = self.state.bias_correction_rad_s + r.rotate_to_body(scale_z(e_ned, h * h)) * k_bias;
         if at_rest {
             c = c + (-gyr - c) * k.k_bias_rest;

@@ -193,9 +193,19 @@ pub struct RestDetection {
     pub max_acc_error_m_s2: f64,
     /// How long the conditions must hold before rest is declared, s (default 1.5).
     pub min_duration_s: f64,
-    /// Correction time constant at rest, s (default 0.5).
+    /// Correction time constant at rest, s (default 10; 0.5 in the hand-held and consumer sets).
     pub tau_s: f64,
-    /// Time constant of the bias estimate at rest (low-pass of the gyro reading), s (default 2).
+    /// Whether the heading corrects at rest with `tau_s` too (default `false`: at rest only the
+    /// tilt corrects faster, the heading keeps its flight time constant, since rest says nothing
+    /// of the magnetometer's calibration: on the flight family's ground starts a Table 1
+    /// magnetometer's 400 nT offset, a degree of heading, was followed within seconds; `true` in
+    /// the hand-held set, where BROAD's mean is 3.38 deg with it and 3.83 without).
+    pub heading_at_rest: bool,
+    /// Time constant of the bias estimate at rest (low-pass of the gyro reading), s (default 60;
+    /// 2 in the hand-held and consumer sets). An engine's vibration aliased into the gyro
+    /// readings leaves a 2 s estimate a few hundredths of a degree per second off, which a Table 1
+    /// gyro's heading then carries into the flight (the flight family's ground starts,
+    /// `configs/sweeps/family.md`).
     pub bias_tau_s: f64,
     /// Largest airspeed at rest, m/s (default 5: a pitot at rest reads a few m/s of offset and
     /// noise, even negative ones, and a small aircraft lifts off at 10-15 m/s). A sample whose
@@ -208,14 +218,24 @@ pub struct RestDetection {
     pub needs_airspeed: bool,
 }
 
+impl RestDetection {
+    /// The quick rest of the hand-held and consumer sets: `tau_s` 0.5 s, `bias_tau_s` 2 s (a
+    /// consumer gyro's bias of a degree per second is learnt within seconds), otherwise the
+    /// defaults.
+    pub fn quick() -> Self {
+        Self { tau_s: 0.5, bias_tau_s: 2.0, ..Self::default() }
+    }
+}
+
 impl Default for RestDetection {
     fn default() -> Self {
         Self {
             max_gyro_deg_s: 2.0,
             max_acc_error_m_s2: 0.5,
             min_duration_s: 1.5,
-            tau_s: 0.5,
-            bias_tau_s: 2.0,
+            tau_s: 10.0,
+            heading_at_rest: false,
+            bias_tau_s: 60.0,
             max_airspeed_m_s: 5.0,
             needs_airspeed: true,
         }
@@ -411,7 +431,11 @@ impl PiSlerpParams {
             gains: Gains::TimeConstants { tau_s: 150.0, bias_tau_s: 300.0 },
             rate_gain_ref_deg_s: Some(20.0),
             error_gain_ref_deg: Some(2.0),
-            rest: Some(RestDetection { needs_airspeed: false, ..RestDetection::default() }),
+            rest: Some(RestDetection {
+                needs_airspeed: false,
+                heading_at_rest: true,
+                ..RestDetection::quick()
+            }),
             ..Self::default()
         }
     }
@@ -429,6 +453,7 @@ impl PiSlerpParams {
         Self {
             gains: Gains::TimeConstants { tau_s: 30.0, bias_tau_s: 60.0 },
             heading_tau_s: Some(10.0),
+            rest: Some(RestDetection::quick()),
             rate_gain_ref_deg_s: Some(20.0),
             error_gain_ref_deg: Some(2.0),
             ..Self::fixed_wing()
@@ -636,6 +661,8 @@ pub(crate) struct Coefficients<R> {
     pub rest_max_airspeed_m_s: R,
     /// Rest detection: whether a sample without an airspeed can be at rest.
     pub rest_without_airspeed: bool,
+    /// Rest detection: whether the heading corrects at the rest's speed.
+    pub rest_heading: bool,
     /// Gravity, m/s^2.
     pub gravity_m_s2: R,
     /// Largest step integrated, s.
@@ -721,6 +748,7 @@ impl<R: Real> Coefficients<R> {
             rest_min_duration_s: R::from_f64(p.rest.map_or(0.0, |r| r.min_duration_s)),
             rest_max_airspeed_m_s: R::from_f64(p.rest.map_or(0.0, |r| r.max_airspeed_m_s)),
             rest_without_airspeed: p.rest.is_some_and(|r| !r.needs_airspeed),
+            rest_heading: p.rest.is_some_and(|r| r.heading_at_rest),
             gravity_m_s2: R::from_f64(g),
             max_dt_s: R::from_f64(p.max_dt_s),
             k_mag_bias: p.mag_bias_tau_s.map(|t| R::from_f64(low_pass_fraction(dt_s, t))),
