@@ -27,6 +27,8 @@ pub enum Initialisation<Q> {
     /// tilt from gravity, heading from the field (or zero heading without a magnetometer).
     #[default]
     FirstSample,
-    /// Start from this attitude (body -> earth, unit quaternion).
+    /// Start from this attitude (body -> earth, unit quaternion). Checked when the estimator is
+    /// built: a NaN, infinite, zero or non-unit quaternion (norm further than 1e-3 from 1) is a
+    /// `ConfigError` of parameter `initialisation`; an accepted one is normalised.
     Given(Q),
 }

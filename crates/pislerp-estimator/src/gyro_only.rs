@@ -39,6 +39,7 @@ impl<R: Real> GyroOnly<R> {
     /// A gyro integrator; `Err` names an invalid parameter.
     pub fn new(params: GyroOnlyParams, initialisation: Initialisation<R::Quat>) -> Result<Self, ConfigError> {
         positive("max_dt_s", params.max_dt_s)?;
+        let initialisation = crate::init::checked_initialisation(initialisation)?;
         let mut g = Self {
             params,
             initialisation,

@@ -2,6 +2,7 @@
 
 use pislerp_quat::{EulerZyx, Quaternion, Real, Vector3, from_euler_zyx};
 
+use crate::error::ConfigError;
 use crate::estimator::Initialisation;
 use crate::input::{Checked, check};
 use crate::sample::{Sample, Status};
@@ -42,6 +43,33 @@ pub(crate) fn initial_attitude<V: Vector3>(
         Some(q) => (q, Some(reference)),
         None => (q_level, mag_ref),
     }
+}
+
+/// How far the norm of a given start attitude may be from 1 (a quaternion read from a file at 6
+/// or more significant digits is well within it; anything further is not an attitude).
+pub const START_NORM_TOLERANCE: f64 = 1e-3;
+
+/// Checks a start attitude when an estimator is built: `Given(q)` must be finite with
+/// `| |q| - 1 | <= START_NORM_TOLERANCE`, and is returned normalised unless it is unit to rounding
+/// already (so the estimator starts from a unit quaternion); `FirstSample` passes as it is. A NaN, infinite, zero or
+/// non-unit `q` is the `ConfigError` of parameter `initialisation` (`got`: its norm).
+pub(crate) fn checked_initialisation<Q: Quaternion>(
+    initialisation: Initialisation<Q>,
+) -> Result<Initialisation<Q>, ConfigError> {
+    let Initialisation::Given(q) = initialisation else { return Ok(initialisation) };
+    let norm = q.length().to_f64();
+    let bad = || ConfigError {
+        name: "initialisation",
+        expected: "a finite unit quaternion (norm within 1e-3 of 1)",
+        got: norm,
+    };
+    if !q.is_finite() || !((norm - 1.0).abs() <= START_NORM_TOLERANCE) {
+        return Err(bad());
+    }
+    if (norm - 1.0).abs() <= 4.0 * Q::Real::EPSILON.to_f64() {
+        return Ok(initialisation); // unit to rounding: kept bit for bit
+    }
+    pislerp_quat::try_normalize(q).map(Initialisation::Given).ok_or_else(bad)
 }
 
 /// The attitude and `initialised` flag an estimator starts from (and returns to on `reset`).

@@ -7,6 +7,12 @@ use crate::sample::{Sample, Status};
 /// Standard gravity, m/s^2 (CONVENTIONS.md).
 pub const STANDARD_GRAVITY_M_S2: f64 = 9.80665;
 
+/// The largest gyro rate an estimator accepts, rad/s (57,300 deg/s: beyond the range of any MEMS
+/// gyroscope, whose full scales end at a few thousand deg/s). A larger reading is a corrupt
+/// sample, not a rotation: it is rejected like a non-finite one (`Status::sample_rejected`),
+/// instead of being integrated into an attitude error of tens of degrees.
+pub const MAX_GYRO_RAD_S: f64 = 1000.0;
+
 /// A sample that passed the checks: bounded time step, finite gyro, and the accelerometer and
 /// magnetometer vectors where they are usable (finite and non-zero).
 #[derive(Debug, Clone, Copy)]
@@ -27,20 +33,20 @@ pub(crate) fn usable<V: Vector3>(v: V) -> bool {
 }
 
 /// The shared input rules:
-/// - `dt_s` not finite or `<= 0`, or a non-finite gyro: `Err` with `sample_rejected` (the caller
-///   leaves its state unchanged).
+/// - `dt_s` not finite or `<= 0`, or a gyro not finite or faster than [`MAX_GYRO_RAD_S`]: `Err`
+///   with `sample_rejected` (the caller leaves its state unchanged).
 /// - `dt_s > max_dt_s` (a gap in the data): propagate over `max_dt_s` only, flag `gap_bounded`.
 ///   Integrating the last rate across a long gap would invent a rotation that never happened.
 /// - accelerometer or magnetometer not finite or zero: that vector is dropped, flagged.
 #[inline]
 pub(crate) fn check<R: Real>(s: &Sample<R>, max_dt_s: R) -> Result<Checked<R>, Status> {
     let mut status = Status::default();
-    let g = s.gyr_rad_s;
-    // `x - x` is 0 for a finite `x` and NaN otherwise: one comparison for the four numbers (it
-    // runs every sample, and the per-number tests were a tenth of a step between corrections).
+    // `x - x` is 0 for a finite `x` and NaN otherwise; the squared rate is NaN or infinite for a
+    // non-finite gyro, so the rate limit's one comparison also rejects those.
     #[allow(clippy::eq_op)] // `x - x` on purpose: NaN exactly for infinite or NaN `x`.
-    let finite = (s.dt_s - s.dt_s) + (g.x() - g.x()) + (g.y() - g.y()) + (g.z() - g.z()) == R::ZERO;
-    if !(finite && s.dt_s > R::ZERO) {
+    let dt_finite = s.dt_s - s.dt_s == R::ZERO;
+    let rate_ok = s.gyr_rad_s.length_squared() <= R::from_f64(MAX_GYRO_RAD_S * MAX_GYRO_RAD_S);
+    if !(dt_finite && rate_ok && s.dt_s > R::ZERO) {
         status.sample_rejected = true;
         return Err(status);
     }

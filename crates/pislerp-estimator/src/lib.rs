@@ -13,10 +13,10 @@
 //!
 //! Every estimator implements [`AttitudeEstimator`]: `update` with a [`Sample`], read the
 //! `attitude` (body FRD -> earth NED, unit quaternion, scalar first in every file), `reset`, and
-//! the [`Status`] of the last step. `update` never fails: a non-finite gyro or a bad `dt` rejects
-//! the sample (state unchanged); a bad accelerometer or magnetometer vector skips that correction;
-//! a long gap is bounded. Parameters are checked when an estimator is built
-//! (`Result<_, ConfigError>`).
+//! the [`Status`] of the last step. `update` never fails: a non-finite gyro, one faster than
+//! [`MAX_GYRO_RAD_S`] or a bad `dt` rejects the sample (state unchanged); a bad accelerometer or magnetometer vector skips that correction;
+//! a long gap is bounded. Parameters and a given start attitude (finite, of unit norm) are checked
+//! when an estimator is built (`Result<_, ConfigError>`).
 //!
 //! Generic over [`Real`](pislerp_quat::Real): the same code runs in `f32` and `f64`.
 //! `#![no_std]` without the `std` feature (then with `libm`).
@@ -49,7 +49,8 @@ pub use centripetal::CentripetalModel;
 pub use error::ConfigError;
 pub use estimator::{AttitudeEstimator, Initialisation};
 pub use gyro_only::{GyroOnly, GyroOnlyParams};
-pub use input::STANDARD_GRAVITY_M_S2;
+pub use init::START_NORM_TOLERANCE;
+pub use input::{MAX_GYRO_RAD_S, STANDARD_GRAVITY_M_S2};
 pub use madgwick::{Madgwick, MadgwickParams};
 pub use mahony::{Mahony, MahonyParams};
 pub use pi_slerp::{PiSlerp, PiSlerpParams, PiSlerpState};

@@ -124,6 +124,7 @@ impl<R: Real> Madgwick<R> {
     pub fn new(params: MadgwickParams, initialisation: Initialisation<R::Quat>) -> Result<Self, ConfigError> {
         non_negative("beta_rad_s", params.beta_rad_s)?;
         positive("max_dt_s", params.max_dt_s)?;
+        let initialisation = crate::init::checked_initialisation(initialisation)?;
         let mut f = Self {
             params,
             beta: R::from_f64(params.beta_rad_s),

@@ -58,6 +58,7 @@ impl<R: Real> Mahony<R> {
         non_negative("kp_per_s", params.kp_per_s)?;
         non_negative("ki_per_s2", params.ki_per_s2)?;
         positive("max_dt_s", params.max_dt_s)?;
+        let initialisation = crate::init::checked_initialisation(initialisation)?;
         let mut f = Self {
             params,
             kp: R::from_f64(params.kp_per_s),

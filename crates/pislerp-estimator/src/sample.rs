@@ -20,7 +20,8 @@ pub struct FlowAngles<R> {
 pub struct Sample<R: Real> {
     /// Time since the previous sample, s. Must be finite and positive, else the sample is rejected.
     pub dt_s: R,
-    /// Gyroscope, body rates, rad/s. Must be finite, else the sample is rejected.
+    /// Gyroscope, body rates, rad/s. Must be finite and at most [`MAX_GYRO_RAD_S`](crate::MAX_GYRO_RAD_S)
+    /// in norm, else the sample is rejected.
     pub gyr_rad_s: R::Vec3,
     /// Accelerometer specific force, m/s^2 (about `(0, 0, -9.81)` level at rest). A non-finite or
     /// zero vector skips the accelerometer correction (flagged).

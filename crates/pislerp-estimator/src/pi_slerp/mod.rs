@@ -178,6 +178,7 @@ impl<R: Real> PiSlerp<R> {
     ) -> Result<Self, ConfigError> {
         params.validate()?;
         crate::error::positive("nominal_dt_s", nominal_dt_s)?;
+        let initialisation = crate::init::checked_initialisation(initialisation)?;
         let mut filter = Self {
             params,
             coefficients: Coefficients::new(&params, nominal_dt_s),
