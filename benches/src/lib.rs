@@ -4,9 +4,15 @@
 //! This library holds what the bench files share: seeded input generation made up front, so
 //! every run measures the same inputs and no random number generation is timed: the
 //! [`SplitMix64`] generator, and the periodic 9-axis flight of [`flight`] that the estimator
-//! benches feed to ours and to the peer crates.
+//! benches feed to ours and to the peer crates. And the long robustness runs, off the test
+//! suite: the [`soak`] (a day at 100 Hz of a known rotation with noise) and the long [`fuzz`],
+//! through [`ours`] (our estimators by name); the one-hour soak runs in `cargo test`
+//! (`tests/soak.rs`).
 
 pub mod flight;
+pub mod fuzz;
+pub mod ours;
+pub mod soak;
 
 /// SplitMix64: a tiny, fast, seeded generator for bench inputs (not for simulation).
 #[derive(Debug, Clone)]
