@@ -27,7 +27,8 @@ use crate::cli::BroadArgs;
 use crate::drive::run_estimator;
 use crate::error::CliError;
 use crate::estimators::EstimatorSpec;
-use crate::output::write_atomically;
+use crate::io::{check_distinct, read_toml, write_json};
+use crate::scenario::check_labels;
 
 /// The estimators scored when neither `--estimator` nor `--config` chooses.
 pub const DEFAULT_ESTIMATORS: [&str; 5] = ["gyro-only", "pi-slerp", "pi-slerp-paper", "mahony", "madgwick"];
@@ -120,11 +121,8 @@ pub fn chosen_estimators(args: &BroadArgs) -> Result<Vec<EstimatorSpec>, CliErro
         None => Vec::new(),
         Some(path) => {
             let file = path.display();
-            let text = std::fs::read_to_string(path)
-                .map_err(|e| CliError::new(format!("{file}: cannot read: {e}")))?;
-            let c: BroadConfig = toml::from_str(&text).map_err(|e| {
-                CliError::new(format!("{file}: {}", e.to_string().lines().collect::<Vec<_>>().join(" ")))
-            })?;
+            let c: BroadConfig = read_toml(path)?;
+            check_labels(c.estimators.iter().map(EstimatorSpec::label), &file.to_string())?;
             if c.estimators.is_empty() {
                 return Err(CliError::new(format!(
                     "{file}: [[estimators]]: at least one estimator is needed"
@@ -180,6 +178,11 @@ pub fn score_trial(specs: &[EstimatorSpec], trial: &BroadTrial) -> Result<Vec<Br
 pub fn run(args: &BroadArgs) -> Result<(), CliError> {
     let specs = chosen_estimators(args)?;
     let files = trial_files(&args.dir)?;
+    let trials_json = args.dir.join("trials.json");
+    let mut inputs: Vec<(&str, &Path)> = files.iter().map(|f| ("a trial of DIR", f.as_path())).collect();
+    inputs.push(("DIR/trials.json", &trials_json));
+    inputs.extend(args.config.as_deref().map(|c| ("--config", c)));
+    check_distinct(&inputs, &[("--out", &args.out)])?;
     let groups = read_groups(&args.dir)?;
     let labels: Vec<String> = specs.iter().map(EstimatorSpec::label).collect();
     let mut per_trial: Vec<(String, Vec<BroadScore>)> = Vec::with_capacity(files.len());
@@ -204,10 +207,7 @@ pub fn run(args: &BroadArgs) -> Result<(), CliError> {
         summaries.push(s);
     }
     let summary = BroadSummary { samples, missing_truth_samples: missing, estimators };
-    write_atomically(&args.out, |w| {
-        serde_json::to_writer_pretty(&mut *w, &summary).map_err(std::io::Error::other)?;
-        w.write_all(b"\n")
-    })?;
+    write_json(&args.out, &summary)?;
     print!("{}", table(&labels, &per_trial, &summaries, &groups));
     Ok(())
 }

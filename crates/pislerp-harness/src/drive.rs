@@ -22,8 +22,17 @@ pub struct EstimatorRun {
     pub stats: Option<ErrorStats>,
     /// Rows the estimator rejected (non-finite gyro, time not increasing, bad dt).
     pub rejected_samples: u64,
+    /// Rows whose accelerometer the estimator could not use (correction skipped).
+    pub acc_rejected_samples: u64,
+    /// Rows whose magnetometer the estimator could not use.
+    pub mag_rejected_samples: u64,
     /// Mean wall time per `update`, ns, measured in this run (includes building the sample).
     pub ns_per_step: f64,
+}
+
+/// Rows whose airspeed is given but not a finite number.
+pub fn unusable_airspeed_rows(rows: &[StreamRow]) -> u64 {
+    rows.iter().filter(|r| r.airspeed_m_s.is_some_and(|v| !v.is_finite())).count() as u64
 }
 
 /// The typical sample interval of a stream: the median of its positive time steps (s), or
@@ -53,7 +62,7 @@ pub fn run_estimator(
         .ok_or_else(|| CliError::new("the stream needs at least two increasing timestamps"))?;
     let mut est = spec.build(nominal, init)?;
     let mut estimates = Vec::with_capacity(rows.len());
-    let mut rejected = 0u64;
+    let (mut rejected, mut acc_rejected, mut mag_rejected) = (0u64, 0u64, 0u64);
     let mut last_t: Option<f64> = None;
     let start = Instant::now();
     for (i, r) in rows.iter().enumerate() {
@@ -71,7 +80,10 @@ pub fn run_estimator(
             mag_ref_ned_nt: mag_ref_ned_nt.get(i).copied().flatten(),
         };
         est.update(&sample);
-        if est.status().sample_rejected {
+        let status = est.status();
+        acc_rejected += u64::from(status.acc_rejected);
+        mag_rejected += u64::from(status.mag_rejected);
+        if status.sample_rejected {
             rejected += 1;
         } else {
             last_t = Some(r.t_s);
@@ -88,5 +100,13 @@ pub fn run_estimator(
     } else {
         None
     };
-    Ok(EstimatorRun { label: spec.label(), estimates, stats, rejected_samples: rejected, ns_per_step })
+    Ok(EstimatorRun {
+        label: spec.label(),
+        estimates,
+        stats,
+        rejected_samples: rejected,
+        acc_rejected_samples: acc_rejected,
+        mag_rejected_samples: mag_rejected,
+        ns_per_step,
+    })
 }

@@ -1,15 +1,14 @@
 //! `pislerp estimate`: one estimator over a recorded sensor stream.
 
-use std::path::Path;
-
 use pislerp_estimator::Initialisation;
 use serde::Deserialize;
 
 use crate::cli::EstimateArgs;
-use crate::drive::run_estimator;
+use crate::drive::{run_estimator, unusable_airspeed_rows};
 use crate::error::CliError;
 use crate::estimators::EstimatorSpec;
-use crate::output::{Summary, write_atomically, write_estimates};
+use crate::io::{OutputFile, check_distinct, one_line, read_toml, write_atomically};
+use crate::output::{Summary, write_estimates};
 use crate::reference::{FieldConfig, reference_field};
 use crate::stream::read_stream_file;
 
@@ -22,24 +21,6 @@ struct EstimateConfig {
     #[serde(default)]
     estimator: toml::Table,
     field: Option<FieldConfig>,
-}
-
-/// Reads a TOML file, naming the file in errors (toml's messages give line and key).
-pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::new(format!("{}: cannot read: {e}", path.display())))?;
-    toml::from_str(&text)
-        .map_err(|e| CliError::new(format!("{}: {}", path.display(), one_line(&e.to_string()))))
-}
-
-/// toml's multi-line diagnostics folded into one line.
-pub fn one_line(message: &str) -> String {
-    message
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.starts_with('|'))
-        .collect::<Vec<_>>()
-        .join(" ")
 }
 
 fn spec_from(args: &EstimateArgs) -> Result<(EstimatorSpec, Option<FieldConfig>), CliError> {
@@ -77,12 +58,18 @@ fn spec_from(args: &EstimateArgs) -> Result<(EstimatorSpec, Option<FieldConfig>)
 
 /// Runs the command.
 pub fn run(args: &EstimateArgs) -> Result<(), CliError> {
+    let mut inputs = vec![("--input", args.input.as_path())];
+    inputs.extend(args.config.as_deref().map(|c| ("--config", c)));
+    let mut outputs = vec![("--out", args.out.as_path())];
+    outputs.extend(args.summary.as_deref().map(|s| ("--summary", s)));
+    check_distinct(&inputs, &outputs)?;
     let (spec, field) = spec_from(args)?;
     let stream = read_stream_file(&args.input, args.skip_bad_rows)?;
     for p in &stream.skipped {
         eprintln!("pislerp: warning: {}: line {}: skipped: {}", args.input.display(), p.line, p.reason);
     }
     let init = match (args.init_from_truth, stream.rows[0].truth) {
+        // Stream rows hold finite unit truth quaternions (checked when read, naming the line).
         (true, Some(q)) => Initialisation::Given(q),
         (true, None) => {
             return Err(CliError::new(format!(
@@ -98,8 +85,23 @@ pub fn run(args: &EstimateArgs) -> Result<(), CliError> {
     write_atomically(&args.out, |w| write_estimates(w, &stream.rows, &run.estimates))?;
     let skipped = stream.skipped.len() as u64;
     if let Some(summary_path) = &args.summary {
-        Summary::from_runs(stream.rows.len() as u64, std::slice::from_ref(&run), skipped)
-            .write(summary_path)?;
+        let airspeed = unusable_airspeed_rows(&stream.rows);
+        let mut summary =
+            Summary::from_runs(stream.rows.len() as u64, std::slice::from_ref(&run), skipped, airspeed);
+        // The estimate CSV, named as a summary reader finds it: relative to the summary when in
+        // the same directory, else as given.
+        let dir_of = |p: &std::path::Path| {
+            let d = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+            std::path::absolute(d).ok()
+        };
+        let same_dir = dir_of(&args.out) == dir_of(summary_path);
+        let out_name = match (same_dir, args.out.file_name()) {
+            (true, Some(n)) => n.to_string_lossy().into_owned(),
+            _ => args.out.display().to_string(),
+        };
+        let bytes = std::fs::metadata(&args.out).map(|m| m.len()).unwrap_or(0);
+        summary.files.push(OutputFile { name: out_name, bytes });
+        summary.write(summary_path)?;
     }
     let rejected = run.rejected_samples + skipped;
     match run.stats {

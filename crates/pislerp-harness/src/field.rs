@@ -17,6 +17,8 @@ use pislerp_igrf::{FieldElements, FieldEvaluator, GeodeticPoint, GeomagError, Ge
 
 use crate::CliError;
 use crate::cli::FieldArgs;
+use crate::io::limits::{MAX_DATA_INPUT_BYTES, check_input_file};
+use crate::io::{check_distinct, replace_atomically};
 
 /// Columns appended to the output CSV, in order.
 pub const OUTPUT_COLUMNS: [&str; 7] =
@@ -39,9 +41,14 @@ pub fn run(args: &FieldArgs) -> Result<(), CliError> {
                 .as_deref()
                 .map(|d| parse_date(d).map_err(|e| CliError::new(format!("--date: {e}"))))
                 .transpose()?;
-            let rows = points_csv(&model, input, out, date).inspect_err(|_| {
-                // A failed run leaves no half-written output behind.
-                let _ = std::fs::remove_file(out);
+            check_distinct(&[("--points", input.as_path())], &[("--out", out.as_path())])?;
+            check_input_file(input, MAX_DATA_INPUT_BYTES)?;
+            // Written beside the output and renamed into place: a failed or interrupted run leaves
+            // the previous output as it was. Errors name the output, not its temporary file.
+            let rows = replace_atomically(out, |tmp| {
+                points_csv(&model, input, tmp, date).map_err(|e| {
+                    CliError::new(e.message.replace(&tmp.display().to_string(), &out.display().to_string()))
+                })
             })?;
             eprintln!(
                 "pislerp field: {rows} points from {} written to {} ({})",

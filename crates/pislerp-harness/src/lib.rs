@@ -20,6 +20,7 @@ pub mod error;
 pub mod estimate;
 pub mod estimators;
 pub mod field;
+pub mod io;
 pub mod metrics;
 pub mod output;
 pub mod plots;

@@ -1,8 +1,7 @@
-//! Writing outputs atomically (temp file + rename: an interrupted run leaves no half-written
-//! file), the estimate CSV and summary.json (CONVENTIONS.md).
+//! The estimate CSV and summary.json (CONVENTIONS.md), written through the atomic writes of
+//! [`crate::io`].
 
-use std::fs;
-use std::io::{BufWriter, Write};
+use std::io::Write;
 use std::path::Path;
 
 use glam::DQuat;
@@ -11,32 +10,9 @@ use serde::Serialize;
 
 use crate::drive::EstimatorRun;
 use crate::error::CliError;
+use crate::io::{OutputFile, write_json};
 use crate::metrics::{AxisValues, attitude_error};
 use crate::stream::StreamRow;
-
-/// Writes `path` by calling `fill` on a buffered temp file next to it, then renaming it into
-/// place. On any error the temp file is removed and the target is untouched.
-pub fn write_atomically(
-    path: &Path,
-    fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
-) -> Result<(), CliError> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
-    let tmp = path.with_file_name(format!(".{name}.tmp{}", std::process::id()));
-    let fail = |e: std::io::Error| CliError::new(format!("{}: cannot write: {e}", path.display()));
-    let result = (|| {
-        let file = fs::File::create(&tmp)?;
-        let mut w = BufWriter::with_capacity(1 << 20, file);
-        fill(&mut w)?;
-        w.flush()?;
-        drop(w);
-        fs::rename(&tmp, path)
-    })();
-    if let Err(e) = result {
-        let _ = fs::remove_file(&tmp);
-        return Err(fail(e));
-    }
-    Ok(())
-}
 
 /// The estimate CSV: `t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg` and, when every row has truth,
 /// `err_roll_deg,err_pitch_deg,err_yaw_deg,err_total_deg`. Quaternions with `w >= 0`.
@@ -93,6 +69,11 @@ pub struct EstimatorSummary {
     pub max_abs_deg: Option<AxisValues>,
     /// Samples rejected by the estimator plus rows skipped as unreadable.
     pub rejected_samples: u64,
+    /// Samples whose accelerometer the estimator could not use (not finite, zero): correction
+    /// skipped.
+    pub acc_rejected_samples: u64,
+    /// Samples whose magnetometer the estimator could not use (not finite, zero, or gated out).
+    pub mag_rejected_samples: u64,
     /// Mean wall time per step in this run, ns.
     pub ns_per_step: f64,
 }
@@ -102,32 +83,43 @@ pub struct EstimatorSummary {
 pub struct Summary {
     /// Number of samples in the stream.
     pub samples: u64,
+    /// Rows whose airspeed is given but not a finite number (the centripetal correction goes
+    /// without it on those rows).
+    pub unusable_airspeed_rows: u64,
     /// Entries in configuration order.
     pub estimators: serde_json::Map<String, serde_json::Value>,
+    /// The other files of this output set, as written before this summary (the summary is
+    /// written last: files that differ from this list are from an interrupted later run).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub files: Vec<OutputFile>,
 }
 
 impl Summary {
     /// The summary of estimator runs over `samples` rows, with `skipped_rows` unreadable rows
     /// added to every estimator's rejected count.
-    pub fn from_runs(samples: u64, runs: &[EstimatorRun], skipped_rows: u64) -> Self {
+    pub fn from_runs(
+        samples: u64,
+        runs: &[EstimatorRun],
+        skipped_rows: u64,
+        unusable_airspeed_rows: u64,
+    ) -> Self {
         let mut estimators = serde_json::Map::new();
         for r in runs {
             let s = EstimatorSummary {
                 rmse_deg: r.stats.map(|s| s.rmse()),
                 max_abs_deg: r.stats.map(|s| s.max_abs()),
                 rejected_samples: r.rejected_samples + skipped_rows,
+                acc_rejected_samples: r.acc_rejected_samples,
+                mag_rejected_samples: r.mag_rejected_samples,
                 ns_per_step: r.ns_per_step,
             };
             estimators.insert(r.label.clone(), serde_json::to_value(s).unwrap_or(serde_json::Value::Null));
         }
-        Self { samples, estimators }
+        Self { samples, unusable_airspeed_rows, estimators, files: Vec::new() }
     }
 
-    /// Writes it atomically as pretty JSON.
+    /// Writes it atomically as pretty JSON (refused if it would hold a NaN or a null).
     pub fn write(&self, path: &Path) -> Result<(), CliError> {
-        write_atomically(path, |w| {
-            serde_json::to_writer_pretty(&mut *w, self).map_err(std::io::Error::other)?;
-            w.write_all(b"\n")
-        })
+        write_json(path, self)
     }
 }

@@ -11,6 +11,7 @@ use plotters::style::{FontStyle, register_font};
 
 use crate::drive::EstimatorRun;
 use crate::error::CliError;
+use crate::io::replace_atomically;
 use crate::metrics::attitude_error;
 use crate::scenario::Scenario;
 
@@ -61,6 +62,12 @@ fn envelope(points: &[(f64, f64)], columns: usize) -> Vec<(f64, f64)> {
 
 /// Writes `error_roll.png`, `error_pitch.png`, `error_yaw.png`, `track.png` and
 /// `error_histogram.png` into `dir`.
+/// The files [`write_all`] writes into its directory.
+pub const PLOT_FILES: [&str; 5] =
+    ["error_yaw.png", "error_pitch.png", "error_roll.png", "track.png", "error_histogram.png"];
+
+/// Writes the plots of [`PLOT_FILES`] into `dir`, each atomically (drawn into a temporary file
+/// renamed into place: [`replace_atomically`]).
 pub fn write_all(dir: &Path, scenario: &Scenario, runs: &[EstimatorRun]) -> Result<(), CliError> {
     // Registering twice (several runs in one process) is harmless; failure means no text.
     let _ = register_font("sans-serif", FontStyle::Normal, FONT);
@@ -90,17 +97,19 @@ pub fn write_all(dir: &Path, scenario: &Scenario, runs: &[EstimatorRun]) -> Resu
             .map(|(run, e)| (run.label.clone(), t_min.iter().zip(e).map(|(t, v)| (*t, v[axis])).collect()))
             .collect();
         let path = dir.join(format!("error_{name}.png"));
-        line_chart(
-            &path,
-            &format!("{name} error"),
-            "time (min)",
-            &format!("{name} error (deg)"),
-            &series,
-            Layout::TimeSeries,
-        )?;
+        replace_atomically(&path, |tmp| {
+            line_chart(
+                tmp,
+                &format!("{name} error"),
+                "time (min)",
+                &format!("{name} error (deg)"),
+                &series,
+                Layout::TimeSeries,
+            )
+        })?;
     }
-    track_chart(&dir.join("track.png"), scenario)?;
-    histogram_chart(&dir.join("error_histogram.png"), runs, scenario)
+    replace_atomically(&dir.join("track.png"), |tmp| track_chart(tmp, scenario))?;
+    replace_atomically(&dir.join("error_histogram.png"), |tmp| histogram_chart(tmp, runs, scenario))
 }
 
 /// How a series is reduced and scaled before drawing.

@@ -6,9 +6,11 @@ use pislerp_estimator::Initialisation;
 use rayon::prelude::*;
 
 use crate::cli::RunArgs;
-use crate::drive::{EstimatorRun, run_estimator};
+use crate::drive::{EstimatorRun, run_estimator, unusable_airspeed_rows};
 use crate::error::CliError;
-use crate::output::{Summary, write_atomically, write_estimates};
+use crate::io::{OutputFile, check_distinct, clean_leftover_temps, write_atomically};
+use crate::output::{Summary, write_estimates};
+use crate::plots::PLOT_FILES;
 use crate::progress::Progress;
 use crate::scenario::{LoadedConfig, Scenario, load_config};
 
@@ -18,6 +20,21 @@ struct RunResult {
     runs: Vec<EstimatorRun>,
     /// Wall time of the estimators (all, in parallel), s.
     estimators_s: f64,
+}
+
+/// Each estimator's total-error RMSE per axis `[roll, pitch, yaw, total]`, deg (None without truth).
+type RunRmse = Vec<Option<[f64; 4]>>;
+
+/// Monte Carlo run `index`: the whole result of run 0 (its outputs are written), only the scores
+/// of the others (so memory is one run's per core, whatever `[run] runs` is).
+fn run_scored(cfg: &LoadedConfig, index: u32) -> Result<(Option<RunResult>, RunRmse), CliError> {
+    let result = run_once(cfg, index)?;
+    let rmse = result
+        .runs
+        .iter()
+        .map(|r| r.stats.map(|s| s.rmse()).map(|r| [r.roll, r.pitch, r.yaw, r.total]))
+        .collect();
+    Ok(((index == 0).then_some(result), rmse))
 }
 
 fn run_once(cfg: &LoadedConfig, index: u32) -> Result<RunResult, CliError> {
@@ -40,28 +57,48 @@ fn run_once(cfg: &LoadedConfig, index: u32) -> Result<RunResult, CliError> {
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let started = Instant::now();
     let cfg = load_config(args.config.as_deref())?;
-    std::fs::create_dir_all(&args.out).map_err(|e| {
-        CliError::new(format!("{}: cannot create the output directory: {e}", args.out.display()))
-    })?;
+    let out = &args.out;
+    let o = &cfg.config.output;
+    let csv_names: Vec<String> = cfg
+        .config
+        .estimators
+        .iter()
+        .filter(|_| o.estimates_csv)
+        .map(|spec| format!("estimates_{}.csv", spec.label()))
+        .collect();
+    let plot_names: Vec<&str> = if o.plots { PLOT_FILES.to_vec() } else { Vec::new() };
+    let file_names: Vec<&str> = csv_names.iter().map(String::as_str).chain(plot_names).collect();
+    let paths: Vec<_> = file_names.iter().map(|n| out.join(n)).chain([out.join("summary.json")]).collect();
+    let mut inputs: Vec<(&str, &std::path::Path)> =
+        args.config.as_deref().map(|c| ("CONFIG", c)).into_iter().collect();
+    let plan = cfg.plan_path();
+    inputs.extend(plan.as_deref().map(|p| ("[flight] plan", p)));
+    let outputs: Vec<(&str, &std::path::Path)> =
+        paths.iter().map(|p| ("an output of --out", p.as_path())).collect();
+    check_distinct(&inputs, &outputs)?;
+    std::fs::create_dir_all(out)
+        .map_err(|e| CliError::new(format!("{}: cannot create the output directory: {e}", out.display())))?;
+    clean_leftover_temps(out);
     let n_runs = cfg.config.run.runs;
     let progress = Progress::new(u64::from(n_runs), "flight, sensors, estimators");
-    let results = (0..n_runs)
+    let mut results = (0..n_runs)
         .into_par_iter()
         .map(|i| {
-            let r = run_once(&cfg, i);
+            let r = run_scored(&cfg, i);
             progress.inc();
             r
         })
         .collect::<Result<Vec<_>, _>>()?;
     progress.finish();
-    let first = &results[0];
+    let first = results[0].0.take().ok_or_else(|| CliError::new("run 0 kept no result"))?;
+    let first = &first;
     let samples = first.scenario.rows.len() as u64;
-    let mut summary = Summary::from_runs(samples, &first.runs, 0);
+    let airspeed = unusable_airspeed_rows(&first.scenario.rows);
+    let mut summary = Summary::from_runs(samples, &first.runs, 0, airspeed);
     if n_runs > 1 {
-        add_monte_carlo(&mut summary, &results);
+        let scores: Vec<RunRmse> = results.into_iter().map(|(_, rmse)| rmse).collect();
+        add_monte_carlo(&mut summary, &first.runs, &scores);
     }
-    let out = &args.out;
-    let o = &cfg.config.output;
     let writes: Vec<Box<dyn Fn() -> Result<(), CliError> + Send + Sync + '_>> = first
         .runs
         .iter()
@@ -79,6 +116,8 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
         .collect();
     let outputs_started = Instant::now();
     writes.par_iter().map(|w| w()).collect::<Result<Vec<_>, _>>()?;
+    // Last, listing what belongs to it: a summary.json always describes whole files of its run.
+    summary.files = file_names.iter().map(|n| OutputFile::of(out, n)).collect::<Result<_, _>>()?;
     summary.write(&out.join("summary.json"))?;
     let outputs_s = outputs_started.elapsed().as_secs_f64();
     print_table(&cfg, first, n_runs);
@@ -100,13 +139,9 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
 
 /// Adds the spread over Monte Carlo runs: `runs`, and per estimator `rmse_deg_mean` and
 /// `rmse_deg_std` (sample standard deviation over runs) of each axis.
-fn add_monte_carlo(summary: &mut Summary, results: &[RunResult]) {
-    for (k, label) in results[0].runs.iter().map(|r| r.label.clone()).enumerate() {
-        let values: Vec<[f64; 4]> = results
-            .iter()
-            .filter_map(|res| res.runs[k].stats.map(|s| s.rmse()))
-            .map(|r| [r.roll, r.pitch, r.yaw, r.total])
-            .collect();
+fn add_monte_carlo(summary: &mut Summary, first: &[EstimatorRun], scores: &[RunRmse]) {
+    for (k, label) in first.iter().map(|r| r.label.clone()).enumerate() {
+        let values: Vec<[f64; 4]> = scores.iter().filter_map(|run| run[k]).collect();
         let n = values.len() as f64;
         let mean: Vec<f64> = (0..4).map(|i| values.iter().map(|v| v[i]).sum::<f64>() / n).collect();
         let std: Vec<f64> = (0..4)

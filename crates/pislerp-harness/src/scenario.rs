@@ -13,8 +13,10 @@ use pislerp_sensors::{SensorsSection, TrueSensors};
 use serde::Deserialize;
 
 use crate::error::CliError;
-use crate::estimate::one_line;
 use crate::estimators::EstimatorSpec;
+use crate::io::limits::{MAX_MONTE_CARLO_RUNS, check_flight_samples};
+use crate::io::one_line;
+use crate::io::text_file::read_text;
 use crate::stream::StreamRow;
 
 /// The built-in default: the paper's setup.
@@ -162,18 +164,16 @@ pub struct LoadedConfig {
 /// Loads a run config from a file, or the built-in default.
 pub fn load_config(path: Option<&Path>) -> Result<LoadedConfig, CliError> {
     let (text, origin, base_dir) = match path {
-        Some(p) => (
-            std::fs::read_to_string(p)
-                .map_err(|e| CliError::new(format!("{}: cannot read: {e}", p.display())))?,
-            p.display().to_string(),
-            p.parent().map(Path::to_path_buf),
-        ),
+        Some(p) => (read_text(p)?, p.display().to_string(), p.parent().map(Path::to_path_buf)),
         None => (DEFAULT_CONFIG.to_string(), "built-in configs/paper.toml".to_string(), None),
     };
     let config: RunConfig = toml::from_str(&text)
         .map_err(|e| CliError::new(format!("{origin}: {}", one_line(&e.to_string()))))?;
-    if config.run.runs == 0 {
-        return Err(CliError::new(format!("{origin}: [run] runs: expected at least 1")));
+    if config.run.runs == 0 || config.run.runs > MAX_MONTE_CARLO_RUNS {
+        return Err(CliError::new(format!(
+            "{origin}: [run] runs = {}: expected 1 to {MAX_MONTE_CARLO_RUNS} Monte Carlo runs",
+            config.run.runs
+        )));
     }
     if config.run.init != "truth" && config.run.init != "first-sample" {
         return Err(CliError::new(format!(
@@ -184,12 +184,38 @@ pub fn load_config(path: Option<&Path>) -> Result<LoadedConfig, CliError> {
     if config.estimators.is_empty() {
         return Err(CliError::new(format!("{origin}: [[estimators]]: at least one estimator is needed")));
     }
+    check_labels(config.estimators.iter().map(EstimatorSpec::label), &origin)?;
     // Check every estimator's parameters now, so a bad one is named before any work is done.
     for spec in &config.estimators {
         spec.build(0.01, pislerp_estimator::Initialisation::FirstSample)
             .map_err(|e| CliError::new(format!("{origin}: [[estimators]] {e}")))?;
     }
-    Ok(LoadedConfig { config, origin, base_dir })
+    let loaded = LoadedConfig { config, origin, base_dir };
+    loaded.flight_plan(0)?; // the plan, its overrides and its size, checked before any work
+    Ok(loaded)
+}
+
+/// Checks estimator labels: each made of `A-Z a-z 0-9 . _ -` (it becomes part of a file name,
+/// `estimates_<label>.csv`, and must not leave the output directory) and none used twice.
+pub fn check_labels(labels: impl Iterator<Item = String>, origin: &str) -> Result<(), CliError> {
+    let mut seen: Vec<String> = Vec::new();
+    for label in labels {
+        let valid = !label.is_empty()
+            && label.bytes().all(|b| b.is_ascii_alphanumeric() || matches!(b, b'.' | b'_' | b'-'))
+            && !label.starts_with('.');
+        if !valid {
+            return Err(CliError::new(format!(
+                "{origin}: [[estimators]] label `{label}`: expected letters, digits, `.`, `_` and `-` only, not starting with `.`"
+            )));
+        }
+        if seen.contains(&label) {
+            return Err(CliError::new(format!(
+                "{origin}: [[estimators]] label `{label}` is used twice; give each entry its own `label`"
+            )));
+        }
+        seen.push(label);
+    }
+    Ok(())
 }
 
 /// SplitMix64 of `seed` and `index`: the derived seed of Monte Carlo run `index` (run 0 keeps
@@ -226,17 +252,26 @@ pub struct Scenario {
 }
 
 impl LoadedConfig {
-    /// The flight plan with the `[flight]` overrides applied.
+    /// The flight plan file, when `[flight] plan` is not a built-in plan.
+    pub fn plan_path(&self) -> Option<PathBuf> {
+        let f = &self.config.flight;
+        if pislerp_flight::BUILTIN_NAMES.contains(&f.plan.as_str()) {
+            return None;
+        }
+        Some(match &self.base_dir {
+            Some(d) => d.join(&f.plan),
+            None => PathBuf::from(&f.plan),
+        })
+    }
+
+    /// The flight plan with the `[flight]` overrides applied, its number of samples checked
+    /// against [`MAX_STREAM_SAMPLES`](crate::io::limits::MAX_STREAM_SAMPLES).
     pub fn flight_plan(&self, run_index: u32) -> Result<FlightPlan, CliError> {
         let f = &self.config.flight;
-        let mut plan = if pislerp_flight::BUILTIN_NAMES.contains(&f.plan.as_str()) {
-            FlightPlan::builtin(&f.plan)
-                .map_err(|e| CliError::new(format!("{}: [flight] plan `{}`: {e}", self.origin, f.plan)))?
-        } else {
-            let path = match &self.base_dir {
-                Some(d) => d.join(&f.plan),
-                None => PathBuf::from(&f.plan),
-            };
+        let mut plan = if let Some(path) = self.plan_path() {
+            if path.exists() {
+                crate::io::limits::check_input_file(&path, crate::io::limits::MAX_TEXT_INPUT_BYTES)?;
+            }
             let text = std::fs::read_to_string(&path).map_err(|e| {
                 CliError::new(format!(
                     "{}: [flight] plan: `{}` is neither a built-in plan ({}) nor a readable file: {e}",
@@ -245,7 +280,11 @@ impl LoadedConfig {
                     pislerp_flight::BUILTIN_NAMES.join(", ")
                 ))
             })?;
-            FlightPlan::from_toml_str(&text).map_err(|e| CliError::new(format!("{}: {e}", path.display())))?
+            FlightPlan::from_toml_str(&text)
+                .map_err(|e| CliError::new(format!("{}: {}", path.display(), one_line(&e.to_string()))))?
+        } else {
+            FlightPlan::builtin(&f.plan)
+                .map_err(|e| CliError::new(format!("{}: [flight] plan `{}`: {e}", self.origin, f.plan)))?
         };
         if let Some(d) = f.duration_s {
             plan.duration_s = Some(d);
@@ -276,6 +315,9 @@ impl LoadedConfig {
             };
         }
         plan.seed = derived_seed(f.seed.unwrap_or(plan.seed), run_index);
+        if let Some(duration_s) = plan.planned_duration_s() {
+            check_flight_samples(&format!("{}: [flight]", self.origin), duration_s, plan.output_rate_hz)?;
+        }
         Ok(plan)
     }
 

@@ -2,13 +2,18 @@
 
 use crate::cli::SimulateArgs;
 use crate::error::CliError;
-use crate::output::write_atomically;
+use crate::io::{check_distinct, write_atomically};
 use crate::scenario::load_config;
 use crate::stream::write_stream;
 
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let cfg = load_config(args.config.as_deref())?;
+    let mut inputs: Vec<(&str, &std::path::Path)> =
+        args.config.as_deref().map(|c| ("CONFIG", c)).into_iter().collect();
+    let plan = cfg.plan_path();
+    inputs.extend(plan.as_deref().map(|p| ("[flight] plan", p)));
+    check_distinct(&inputs, &[("--out", &args.out)])?;
     let scenario = cfg.scenario(0)?;
     write_atomically(&args.out, |w| write_stream(&scenario.rows, w))?;
     println!(

@@ -1,10 +1,15 @@
 //! The sensor-stream CSV (CONVENTIONS.md): reading, with columns found by name, and writing.
 //!
-//! Reading never drops a row silently. A row whose fields do not parse is an error naming the
-//! file, line and column, unless the caller asked to skip bad rows: then it is kept as a
-//! [`RowProblem`] and counted. Rows that parse but hold NaN, infinities or time going backwards
-//! are kept as they are: the estimators reject such samples themselves, and the harness counts
-//! them (`rejected_samples`).
+//! Reading never drops a row silently. A bad row is an error naming the file, line and column,
+//! unless the caller asked to skip bad rows: then it is kept as a [`RowProblem`] and counted. Bad
+//! rows: a field that does not parse, more cells than the header has, a `t_s` that is not finite
+//! or not after the previous row's (the contract: strictly increasing), a truth quaternion that
+//! is not finite or not of unit norm (within 1e-3). Sensor values that parse but are NaN,
+//! infinite or absurd are data: the estimators reject or skip them and the harness counts them
+//! (`rejected_samples`, `acc_rejected_samples`, ...). The header must name each column once; a
+//! file is read only if it is a regular file within
+//! [`MAX_DATA_INPUT_BYTES`](crate::io::limits::MAX_DATA_INPUT_BYTES), and at most
+//! [`MAX_STREAM_SAMPLES`] rows are read.
 
 use std::io::{Read, Write};
 use std::path::Path;
@@ -12,6 +17,10 @@ use std::path::Path;
 use glam::{DQuat, DVec3};
 
 use crate::error::CliError;
+use crate::io::limits::{MAX_DATA_INPUT_BYTES, MAX_STREAM_SAMPLES, check_input_file};
+
+/// How far a truth quaternion's norm may be from 1 (files hold at least 6 significant digits).
+const TRUTH_NORM_TOLERANCE: f64 = 1e-3;
 
 /// One row of a sensor stream, in the project's frames and units.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,6 +85,16 @@ struct Columns {
 
 impl Columns {
     fn from_header(header: &csv::StringRecord, file: &str) -> Result<Self, CliError> {
+        for (i, name) in header.iter().enumerate() {
+            if let Some(j) = header.iter().skip(i + 1).position(|h| h.trim() == name.trim()) {
+                return Err(CliError::new(format!(
+                    "{file}: line 1: column `{}` appears twice (columns {} and {})",
+                    name.trim(),
+                    i + 1,
+                    i + j + 2
+                )));
+            }
+        }
         let find = |name: &str| header.iter().position(|h| h.trim() == name);
         for name in REQUIRED {
             if find(name).is_none() {
@@ -124,6 +143,9 @@ fn parse_row(
     c: &Columns,
     header: &csv::StringRecord,
 ) -> Result<StreamRow, String> {
+    if record.len() > header.len() {
+        return Err(format!("{} cells, the header has {}", record.len(), header.len()));
+    }
     let f = |i: usize| field(record, i, header);
     let v3 = |ix: [usize; 3]| -> Result<DVec3, String> { Ok(DVec3::new(f(ix[0])?, f(ix[1])?, f(ix[2])?)) };
     let opt_f = |i: usize| -> Result<Option<f64>, String> {
@@ -155,6 +177,32 @@ fn parse_row(
     })
 }
 
+/// The checks of a parsed row against the contract: finite time after the previous row's, truth
+/// a finite unit quaternion.
+fn check_row(row: &StreamRow, previous_t_s: Option<f64>) -> Result<(), String> {
+    if !row.t_s.is_finite() {
+        return Err(format!("column `t_s`: expected a finite time, got {}", row.t_s));
+    }
+    if let Some(t) = previous_t_s
+        && !(row.t_s > t)
+    {
+        return Err(format!(
+            "column `t_s`: {} is not after the previous row's {t} (time must increase)",
+            row.t_s
+        ));
+    }
+    if let Some(q) = row.truth {
+        let n = q.length();
+        if !(q.is_finite() && (n - 1.0).abs() <= TRUTH_NORM_TOLERANCE) {
+            return Err(format!(
+                "columns `true_q*`: expected a finite unit quaternion, got norm {n} ({}, {}, {}, {})",
+                q.w, q.x, q.y, q.z
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Reads a sensor stream from `reader`; `file` names it in errors.
 pub fn read_stream(reader: impl Read, file: &str, skip_bad_rows: bool) -> Result<Stream, CliError> {
     let mut csv = csv::ReaderBuilder::new().has_headers(true).flexible(true).from_reader(reader);
@@ -179,20 +227,32 @@ pub fn read_stream(reader: impl Read, file: &str, skip_bad_rows: bool) -> Result
         if record.iter().all(|f| f.trim().is_empty()) {
             continue; // blank line
         }
-        match parse_row(&record, &columns, &header) {
+        if stream.rows.len() as u64 >= MAX_STREAM_SAMPLES {
+            return Err(CliError::new(format!(
+                "{file}: line {line}: more than {MAX_STREAM_SAMPLES} data rows, the limit of one stream"
+            )));
+        }
+        let previous_t_s = stream.rows.last().map(|r| r.t_s);
+        match parse_row(&record, &columns, &header)
+            .and_then(|row| check_row(&row, previous_t_s).map(|()| row))
+        {
             Ok(row) => stream.rows.push(row),
             Err(reason) if skip_bad_rows => stream.skipped.push(RowProblem { line, reason }),
             Err(reason) => return Err(CliError::new(format!("{file}: line {line}: {reason}"))),
         }
     }
-    if stream.rows.is_empty() {
-        return Err(CliError::new(format!("{file}: no data rows")));
+    if stream.rows.len() < 2 {
+        return Err(CliError::new(format!(
+            "{file}: {} usable data row(s); a stream needs at least two (its time step comes from them)",
+            stream.rows.len()
+        )));
     }
     Ok(stream)
 }
 
 /// Reads a sensor stream from a file.
 pub fn read_stream_file(path: &Path, skip_bad_rows: bool) -> Result<Stream, CliError> {
+    check_input_file(path, MAX_DATA_INPUT_BYTES)?;
     let file = std::fs::File::open(path)
         .map_err(|e| CliError::new(format!("{}: cannot open: {e}", path.display())))?;
     read_stream(std::io::BufReader::new(file), &path.display().to_string(), skip_bad_rows)

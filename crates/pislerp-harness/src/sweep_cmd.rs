@@ -34,7 +34,8 @@ use crate::cli::SweepArgs;
 use crate::drive::run_estimator;
 use crate::error::CliError;
 use crate::estimators::EstimatorSpec;
-use crate::output::write_atomically;
+use crate::io::limits::MAX_SWEEP_RUNS;
+use crate::io::{check_distinct, clean_leftover_temps, replace_atomically, write_atomically};
 use crate::progress::Progress;
 use crate::scenario::{LoadedConfig, load_config};
 use crate::sweep_grid::{Grid, value_text};
@@ -121,8 +122,24 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         grid.data.run_configs.iter().map(|p| load_config(Some(p))).collect::<Result<_, _>>()?;
     let sources = sources(&grid, &configs)?;
     let sets = grid.len();
-    let runs = (sets as u64).saturating_mul(sources.len() as u64);
     let limit = args.max_runs.unwrap_or(DEFAULT_MAX_RUNS);
+    if limit > MAX_SWEEP_RUNS {
+        return Err(CliError::new(format!(
+            "--max-runs {limit}: at most {MAX_SWEEP_RUNS} (the results of every run are held in memory)"
+        )));
+    }
+    let runs = match grid.checked_len().and_then(|n| (n as u64).checked_mul(sources.len() as u64)) {
+        Some(runs) => runs,
+        None => {
+            return Err(CliError::new(format!(
+                "{}: the grid is {} parameter sets ({}) x {} trials/flights, more than 2^64 runs; the limit is {limit}",
+                grid.origin,
+                grid.approximate_len(),
+                grid.shape(),
+                sources.len()
+            )));
+        }
+    };
     if runs > limit {
         return Err(CliError::new(format!(
             "{}: the grid is {} = {} parameter sets x {} trials/flights = {runs} runs, more than {} {limit}; pass --max-runs {runs} (or more) to run it",
@@ -135,8 +152,23 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     }
     let specs = grid.specs()?;
     let out = args.out.clone().unwrap_or_else(|| default_out(&args.grid));
+    let outputs = ["summary.json", "grid.csv", "heatmap.png"].map(|n| out.join(n));
+    let mut inputs: Vec<(&str, &Path)> = vec![("GRID", args.grid.as_path())];
+    inputs.extend(grid.data.run_configs.iter().map(|p| ("a [data] run config", p.as_path())));
+    let plans: Vec<PathBuf> = configs.iter().filter_map(LoadedConfig::plan_path).collect();
+    inputs.extend(plans.iter().map(|p| ("a [flight] plan", p.as_path())));
+    let trials: Vec<PathBuf> = sources
+        .iter()
+        .filter_map(|s| match s {
+            Source::Trial(f) => Some(f.clone()),
+            _ => None,
+        })
+        .collect();
+    inputs.extend(trials.iter().map(|p| ("a BROAD trial", p.as_path())));
+    check_distinct(&inputs, &outputs.each_ref().map(|p| ("an output of --out", p.as_path())))?;
     std::fs::create_dir_all(&out)
         .map_err(|e| CliError::new(format!("{}: cannot create the output directory: {e}", out.display())))?;
+    clean_leftover_temps(&out);
     let groups = match &grid.data.broad {
         Some(dir) => read_groups(dir)?,
         None => Vec::new(),
@@ -155,7 +187,9 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let result = result?;
     let best = result.best();
     write_atomically(&out.join("grid.csv"), |w| write_csv(w, &grid, &result))?;
-    crate::sweep_plot::write_heatmap(&out.join("heatmap.png"), &grid, &result)?;
+    replace_atomically(&out.join("heatmap.png"), |tmp| {
+        crate::sweep_plot::write_heatmap(tmp, &grid, &result)
+    })?;
     let summary = summary_json(&grid, &result, best, runs);
     write_atomically(&out.join("summary.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &summary).map_err(std::io::Error::other)?;

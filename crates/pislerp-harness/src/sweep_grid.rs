@@ -29,8 +29,8 @@ use serde::Deserialize;
 use toml::de::{DeTable, DeValue};
 
 use crate::error::CliError;
-use crate::estimate::one_line;
 use crate::estimators::EstimatorSpec;
+use crate::io::one_line;
 
 /// Most values one `{start, stop, step}` range may expand to (a typo guard).
 pub const MAX_RANGE_VALUES: usize = 10_000;
@@ -156,8 +156,7 @@ impl Grid {
     /// Reads and checks the grid file at `path`.
     pub fn load(path: &Path) -> Result<Self, CliError> {
         let origin = path.display().to_string();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| CliError::new(format!("{origin}: cannot read: {e}")))?;
+        let text = crate::io::text_file::read_text(path)?;
         let base = path.parent().map(Path::to_path_buf).unwrap_or_default();
         Self::parse(&text, &origin, &base)
     }
@@ -240,6 +239,17 @@ impl Grid {
     /// Number of parameter sets (the product of the axes' lengths, saturating).
     pub fn len(&self) -> usize {
         self.axes.iter().fold(1usize, |n, a| n.saturating_mul(a.values.len()))
+    }
+
+    /// Number of parameter sets, `None` when it does not fit a `usize`.
+    pub fn checked_len(&self) -> Option<usize> {
+        self.axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.values.len()))
+    }
+
+    /// Number of parameter sets as a float, for messages about grids too large to count
+    /// (`1e36`).
+    pub fn approximate_len(&self) -> String {
+        format!("{:.3e}", self.axes.iter().map(|a| a.values.len() as f64).product::<f64>())
     }
 
     /// Always false: a checked grid has at least one set.

@@ -88,7 +88,7 @@ fn every_estimator_runs_over_a_clean_stream() {
 }
 
 #[test]
-fn nan_rows_and_time_going_backwards_are_counted() {
+fn nan_gyro_rows_are_counted_and_time_going_backwards_skipped_on_request() {
     let dir = tempfile::tempdir().unwrap();
     let input = write_stream(dir.path(), |k, f| {
         if k == 100 {
@@ -110,8 +110,11 @@ fn nan_rows_and_time_going_backwards_are_counted() {
         out.to_str().unwrap(),
         "--summary",
         sum.to_str().unwrap(),
+        "--skip-bad-rows",
     ]);
+    // The NaN gyro is rejected by the estimator, the row back in time skipped by the reader.
     assert_eq!(summary(&sum)["estimators"]["pi-slerp"]["rejected_samples"], 2);
+    assert_eq!(summary(&sum)["samples"], 2999);
 }
 
 #[test]
@@ -178,7 +181,7 @@ fn bad_inputs_give_one_clear_line() {
     std::fs::write(&bad, "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2\n")
         .unwrap();
     let err = run_err(&["estimate", "--input", bad.to_str().unwrap(), "--estimator", "pi-slerp", "--out", o]);
-    assert!(err.contains("no data rows"), "{err}");
+    assert!(err.contains("0 usable data row(s)"), "{err}");
     // Config with an unknown key, and an invalid value.
     let cfg = dir.path().join("p.toml");
     std::fs::write(&cfg, "[estimator]\ntau = 2.0\n").unwrap();

@@ -1,0 +1,24 @@
+//! The input and output rules every command shares, so that they hold everywhere by
+//! construction:
+//!
+//! - [`atomic`]: every output is written to a temporary file beside it and renamed into place,
+//!   so a reader sees the old file or the new one, whole; temporary files an interrupted run left
+//!   behind are removed by the next write of the same output.
+//! - [`same_file`]: no output may be an input or another output (canonical paths, and device and
+//!   inode where the file exists).
+//! - [`limits`]: sizes refused up front (samples, rows, runs, input bytes), each with a message
+//!   naming the key, the size it implies and the limit.
+//! - [`json`]: summaries written atomically, refused if a NaN would reach them.
+//! - [`text_file`]: reading a text input (TOML configs) within its size limit, and TOML errors
+//!   folded into one line naming the file.
+
+pub mod atomic;
+pub mod json;
+pub mod limits;
+pub mod same_file;
+pub mod text_file;
+
+pub use atomic::{OutputFile, clean_leftover_temps, replace_atomically, write_atomically};
+pub use json::write_json;
+pub use same_file::check_distinct;
+pub use text_file::{one_line, read_toml};
