@@ -11,7 +11,8 @@
 //! - time: `t_s = k / sampling_rate`.
 //!
 //! A file that does not parse (truncated, not a MATLAB v5 file) or lacks a variable, or holds it
-//! with the wrong shape or type, is an error naming the file and the variable.
+//! with the wrong shape or type, is an error naming the file and the variable; so is a
+//! `sampling_rate` outside (0, 100 kHz] and an `opt_quat` without a single finite quaternion.
 
 use std::path::Path;
 
@@ -20,7 +21,12 @@ use matfile::{MatFile, NumericData};
 use pislerp_quat::{canonical, flu_to_frd, ned_frd_from_enu_flu};
 
 use crate::error::CliError;
+use crate::io::limits::{MAX_DATA_INPUT_BYTES, MAX_STREAM_SAMPLES, check_input_file};
 use crate::stream::StreamRow;
+
+/// The highest sampling rate accepted, Hz (BROAD records at 286 Hz; an IMU at 100 kHz is already
+/// far beyond any attitude estimation).
+pub const MAX_SAMPLING_RATE_HZ: f64 = 100_000.0;
 
 /// Microtesla to nanotesla.
 const NT_PER_UT: f64 = 1000.0;
@@ -41,6 +47,7 @@ pub struct BroadTrial {
 /// Reads the trial at `path`.
 pub fn read_trial(path: &Path) -> Result<BroadTrial, CliError> {
     let file = path.display().to_string();
+    check_input_file(path, MAX_DATA_INPUT_BYTES)?;
     let bytes = std::fs::read(path).map_err(|e| CliError::new(format!("{file}: cannot read: {e}")))?;
     let name = path.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_default();
     parse_trial(&bytes, &name, &file)
@@ -71,8 +78,10 @@ pub fn parse_trial(bytes: &[u8], name: &str, file: &str) -> Result<BroadTrial, C
         }
     }
     let rate = sampling_rate(&mat, file)?;
-    if n < 2 {
-        return Err(CliError::new(format!("{file}: variable `imu_gyr`: {n} rows, expected at least 2")));
+    if n < 2 || n as u64 > MAX_STREAM_SAMPLES {
+        return Err(CliError::new(format!(
+            "{file}: variable `imu_gyr`: {n} rows, expected 2 to {MAX_STREAM_SAMPLES}"
+        )));
     }
     let rows = (0..n)
         .map(|k| {
@@ -95,7 +104,12 @@ pub fn parse_trial(bytes: &[u8], name: &str, file: &str) -> Result<BroadTrial, C
                 vel_ned_m_s: None,
             }
         })
-        .collect();
+        .collect::<Vec<StreamRow>>();
+    if rows.iter().all(|r| r.truth.is_none()) {
+        return Err(CliError::new(format!(
+            "{file}: variable `opt_quat`: no finite quaternion on any of the {n} rows (optical tracking lost throughout): nothing to score"
+        )));
+    }
     Ok(BroadTrial { name: name.to_string(), sampling_rate_hz: rate, rows, movement })
 }
 
@@ -193,12 +207,16 @@ fn sampling_rate(mat: &MatFile, file: &str) -> Result<f64, CliError> {
     let a = find(mat, file, "sampling_rate")?;
     match a.data() {
         NumericData::Double { real, imag: None }
-            if real.len() == 1 && real[0].is_finite() && real[0] > 0.0 =>
+            if real.len() == 1 && real[0] > 0.0 && real[0] <= MAX_SAMPLING_RATE_HZ =>
         {
             Ok(real[0])
         }
+        NumericData::Double { real, imag: None } if real.len() == 1 => Err(CliError::new(format!(
+            "{file}: variable `sampling_rate`: expected a rate in (0, {MAX_SAMPLING_RATE_HZ}] Hz, got {}",
+            real[0]
+        ))),
         _ => Err(CliError::new(format!(
-            "{file}: variable `sampling_rate`: expected one finite value > 0 (Hz)"
+            "{file}: variable `sampling_rate`: expected one value in (0, {MAX_SAMPLING_RATE_HZ}] Hz"
         ))),
     }
 }

@@ -50,9 +50,12 @@ fn spec_from(args: &EstimateArgs) -> Result<(EstimatorSpec, Option<FieldConfig>)
         table.insert("preset".into(), toml::Value::String("paper".into()));
         table.entry("label").or_insert(toml::Value::String("pi-slerp-paper".into()));
     }
-    let spec = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| {
+    let spec: EstimatorSpec = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| {
         CliError::new(format!("{}: [estimator]: {}", path.display(), one_line(&e.to_string())))
     })?;
+    // The parameters' values, checked now so that a bad one is named with its file.
+    spec.build(0.01, Initialisation::FirstSample)
+        .map_err(|e| CliError::new(format!("{}: [estimator] {}", path.display(), e.message)))?;
     Ok((spec, cfg.field))
 }
 
@@ -79,8 +82,14 @@ pub fn run(args: &EstimateArgs) -> Result<(), CliError> {
         }
         (false, _) => Initialisation::FirstSample,
     };
-    let mag_ref = reference_field(&stream.rows, args.date.as_deref(), field.as_ref())
-        .map_err(|e| CliError::new(format!("{}: {}", args.input.display(), e.message)))?;
+    let mag_ref = reference_field(&stream.rows, args.date.as_deref(), field.as_ref()).map_err(|e| {
+        // A `[field]` error is about the config file; the others about the stream.
+        let file = match &args.config {
+            Some(c) if e.message.starts_with("[field]") => c.display(),
+            _ => args.input.display(),
+        };
+        CliError::new(format!("{file}: {}", e.message))
+    })?;
     let run = run_estimator(&spec, &stream.rows, &mag_ref, init)?;
     write_atomically(&args.out, |w| write_estimates(w, &stream.rows, &run.estimates))?;
     let skipped = stream.skipped.len() as u64;

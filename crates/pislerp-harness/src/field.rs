@@ -113,6 +113,7 @@ fn flag_of(e: &GeomagError) -> &'static str {
     match e {
         GeomagError::DateOutOfRange { .. } => "--date",
         GeomagError::LatitudeOutOfRange { .. } => "--lat",
+        GeomagError::LongitudeOutOfRange { .. } => "--lon",
         GeomagError::HeightOutOfRange { .. } => "--alt-m",
         GeomagError::RadiusOutOfRange { .. } => "--alt-m",
         GeomagError::NonFinite { what } => match *what {
@@ -129,6 +130,7 @@ fn column_of(e: &GeomagError) -> &'static str {
     match e {
         GeomagError::DateOutOfRange { .. } => "decimal_year",
         GeomagError::LatitudeOutOfRange { .. } => "lat_deg",
+        GeomagError::LongitudeOutOfRange { .. } => "lon_deg",
         GeomagError::HeightOutOfRange { .. } | GeomagError::RadiusOutOfRange { .. } => "alt_m",
         GeomagError::NonFinite { what } => match *what {
             "latitude" => "lat_deg",

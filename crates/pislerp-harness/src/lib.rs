@@ -33,6 +33,7 @@ pub mod stream;
 pub mod sweep_cmd;
 pub mod sweep_grid;
 pub mod sweep_plot;
+pub mod sweep_result;
 
 pub use error::CliError;
 

@@ -14,7 +14,10 @@ fn main() -> ExitCode {
     match pislerp_harness::dispatch(cli.command) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("pislerp: error: {err}");
+            // One line, whatever a library's message holds (some carry line breaks).
+            let message = err.to_string();
+            let line: Vec<&str> = message.lines().map(str::trim).filter(|l| !l.is_empty()).collect();
+            eprintln!("pislerp: error: {}", line.join(" "));
             ExitCode::FAILURE
         }
     }

@@ -192,6 +192,7 @@ pub fn load_config(path: Option<&Path>) -> Result<LoadedConfig, CliError> {
     }
     let loaded = LoadedConfig { config, origin, base_dir };
     loaded.flight_plan(0)?; // the plan, its overrides and its size, checked before any work
+    loaded.sensors()?;
     Ok(loaded)
 }
 
@@ -323,8 +324,14 @@ impl LoadedConfig {
 
     /// The `[sensors]` section.
     pub fn sensors(&self) -> Result<SensorsSection, CliError> {
-        SensorsSection::from_table(&self.config.sensors, &self.origin)
-            .map_err(|e| CliError::new(e.to_string()))
+        SensorsSection::from_table(&self.config.sensors, &self.origin).map_err(|e| {
+            let message = e.to_string();
+            if message.contains(&self.origin) {
+                CliError::new(message)
+            } else {
+                CliError::new(format!("{}: {message}", self.origin))
+            }
+        })
     }
 
     /// Flies the plan, evaluates the field along the track and simulates the sensors.

@@ -14,8 +14,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{FontStyle, register_font};
 
 use crate::error::CliError;
-use crate::sweep_cmd::SweepResult;
 use crate::sweep_grid::{Grid, value_text};
+use crate::sweep_result::SweepResult;
 
 const WIDTH: u32 = 1100;
 const HEIGHT: u32 = 720;

@@ -313,3 +313,49 @@ fn labels_must_be_file_name_safe_and_unique() {
     .unwrap();
     refused(d.path(), &["run", "twice.toml", "--out", "o"], &["twice.toml", "label `m` is used twice"]);
 }
+
+#[test]
+fn messages_name_the_file_and_key_on_one_line() {
+    let d = tempfile::tempdir().unwrap();
+    stream(d.path(), "in.csv", |_, _| {});
+    std::fs::write(
+        d.path().join("nois.toml"),
+        "[flight]\nplan = \"smoke\"\nduration_s = 5.0\n[sensors]\nprofile = \"ideal\"\nnois = 1\nseed = 1\n",
+    )
+    .unwrap();
+    refused(d.path(), &["run", "nois.toml", "--out", "o"], &["nois.toml", "nois"]);
+    std::fs::write(d.path().join("tau.toml"), "[estimator]\ntau_s = -1.0\n").unwrap();
+    let mut a = estimate_args("in.csv", "o.csv");
+    a.extend(["--config", "tau.toml"]);
+    refused(d.path(), &a, &["tau.toml", "tau_s"]);
+    std::fs::write(
+        d.path().join("field.toml"),
+        "[field]\nlat_deg = 95.0\nlon_deg = 0.0\nalt_m = 0.0\ndate = 2013.5\n",
+    )
+    .unwrap();
+    let mut a = estimate_args("in.csv", "o.csv");
+    a.extend(["--config", "field.toml"]);
+    refused(d.path(), &a, &["field.toml: [field]", "latitude 95"]);
+    std::fs::write(d.path().join("plan.toml"), "name = \"x\"\n[[segment]]\nkind = \"nope\"\n").unwrap();
+    std::fs::write(
+        d.path().join("c.toml"),
+        "[flight]\nplan = \"plan.toml\"\n[sensors]\nprofile = \"ideal\"\nseed = 1\n",
+    )
+    .unwrap();
+    let line = refused(d.path(), &["run", "c.toml", "--out", "o"], &["plan.toml", "line 3", "nope"]);
+    assert!(!line.contains(" | "), "no quoted source line: {line}");
+    let line = refused(
+        d.path(),
+        &["field", "--lat", "0", "--lon", "0", "--alt-m", "1e10", "--date", "2020"],
+        &["--alt-m", "outside"],
+    );
+    assert!(!line.contains("below"), "{line}");
+    refused(
+        d.path(),
+        &["field", "--lat", "0", "--lon", "1e300", "--alt-m", "0", "--date", "2020"],
+        &["--lon", "outside"],
+    );
+    let one_row = format!("{HEADER}\n0,0,0,0,0,0,-9.8,1,0,1,20,1,0,0,0\n");
+    std::fs::write(d.path().join("one.csv"), one_row).unwrap();
+    refused(d.path(), &estimate_args("one.csv", "o.csv"), &["one.csv", "at least two"]);
+}

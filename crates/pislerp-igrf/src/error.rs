@@ -45,13 +45,21 @@ pub enum GeomagError {
         /// The latitude given (for geocentric input: 90 - colatitude).
         lat_deg: f64,
     },
-    /// Height above the ellipsoid below [`crate::MIN_HEIGHT_M`].
-    #[error("height {height_m} m is below the lowest supported height {min_m} m")]
+    /// Longitude outside [-720, 720] degrees (a value that far out is not an angle anyone meant).
+    #[error("longitude {lon_deg} deg is outside [-720, 720]")]
+    LongitudeOutOfRange {
+        /// The longitude given.
+        lon_deg: f64,
+    },
+    /// Height above the ellipsoid outside [[`crate::MIN_HEIGHT_M`], [`crate::MAX_HEIGHT_M`]].
+    #[error("height {height_m} m is outside the supported heights [{min_m}, {max_m}] m")]
     HeightOutOfRange {
         /// The height given, metres.
         height_m: f64,
         /// The lowest accepted height, metres.
         min_m: f64,
+        /// The highest accepted height, metres.
+        max_m: f64,
     },
     /// Geocentric radius not strictly positive (at or below the Earth's centre).
     #[error("geocentric radius {radius_m} m is not above the Earth's centre")]

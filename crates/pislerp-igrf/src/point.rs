@@ -21,7 +21,7 @@ pub const MAX_HEIGHT_M: f64 = 1.0e9;
 pub struct GeodeticPoint {
     /// Geodetic latitude, degrees, in [-90, 90].
     pub lat_deg: f64,
-    /// Longitude, degrees east (any finite value; wrapped by the trigonometry).
+    /// Longitude, degrees east, in [-720, 720] (wrapped by the trigonometry).
     pub lon_deg: f64,
     /// Height above the WGS84 ellipsoid, m, in [[`MIN_HEIGHT_M`], [`MAX_HEIGHT_M`]].
     pub height_m: f64,
@@ -47,11 +47,15 @@ impl GeodeticPoint {
         if !(-90.0..=90.0).contains(&self.lat_deg) {
             return Err(GeomagError::LatitudeOutOfRange { lat_deg: self.lat_deg });
         }
-        if self.height_m < MIN_HEIGHT_M {
-            return Err(GeomagError::HeightOutOfRange { height_m: self.height_m, min_m: MIN_HEIGHT_M });
+        if !(-720.0..=720.0).contains(&self.lon_deg) {
+            return Err(GeomagError::LongitudeOutOfRange { lon_deg: self.lon_deg });
         }
-        if self.height_m > MAX_HEIGHT_M {
-            return Err(GeomagError::HeightOutOfRange { height_m: self.height_m, min_m: MIN_HEIGHT_M });
+        if !(MIN_HEIGHT_M..=MAX_HEIGHT_M).contains(&self.height_m) {
+            return Err(GeomagError::HeightOutOfRange {
+                height_m: self.height_m,
+                min_m: MIN_HEIGHT_M,
+                max_m: MAX_HEIGHT_M,
+            });
         }
         Ok(())
     }
@@ -64,7 +68,7 @@ pub struct GeocentricPoint {
     pub radius_m: f64,
     /// Geocentric colatitude, degrees, in [0, 180].
     pub colatitude_deg: f64,
-    /// Longitude, degrees east.
+    /// Longitude, degrees east, in [-720, 720].
     pub lon_deg: f64,
 }
 
@@ -82,6 +86,9 @@ impl GeocentricPoint {
         }
         if !(0.0..=180.0).contains(&self.colatitude_deg) {
             return Err(GeomagError::LatitudeOutOfRange { lat_deg: 90.0 - self.colatitude_deg });
+        }
+        if !(-720.0..=720.0).contains(&self.lon_deg) {
+            return Err(GeomagError::LongitudeOutOfRange { lon_deg: self.lon_deg });
         }
         if self.radius_m <= 0.0 || self.radius_m > MAX_HEIGHT_M + WGS84_A_M {
             return Err(GeomagError::RadiusOutOfRange { radius_m: self.radius_m });

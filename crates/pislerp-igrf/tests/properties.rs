@@ -163,6 +163,10 @@ fn bad_input_is_an_error_not_a_panic() {
     assert!(matches!(err(0.0, 0.0, 0.0, f64::NAN), Err(GeomagError::NonFinite { .. })));
     assert!(matches!(err(0.0, 0.0, -200e3, 2020.0), Err(GeomagError::HeightOutOfRange { .. })));
     assert!(matches!(err(0.0, 0.0, 2e9, 2020.0), Err(GeomagError::HeightOutOfRange { .. })));
+    let too_high = err(0.0, 0.0, 1e10, 2020.0).unwrap_err().to_string();
+    assert!(too_high.contains("outside") && !too_high.contains("below"), "{too_high}");
+    assert!(matches!(err(0.0, 1e300, 0.0, 2020.0), Err(GeomagError::LongitudeOutOfRange { .. })));
+    assert!(matches!(err(0.0, -721.0, 0.0, 2020.0), Err(GeomagError::LongitudeOutOfRange { .. })));
     assert!(matches!(err(0.0, 0.0, 0.0, 2031.0), Err(GeomagError::DateOutOfRange { .. })));
     assert!(matches!(err(0.0, 0.0, 0.0, 1899.0), Err(GeomagError::DateOutOfRange { .. })));
     let geo = |r: f64, c: f64| {

@@ -19,12 +19,25 @@ pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, CliEr
         .map_err(|e| CliError::new(format!("{}: {}", path.display(), one_line(&e.to_string()))))
 }
 
-/// toml's multi-line diagnostics folded into one line.
+/// toml's multi-line diagnostics folded into one line, without the quoted source lines and
+/// their markers (`3 | kind = "nope"`, `|   ^^^^`): the position is already in the first line.
 pub fn one_line(message: &str) -> String {
-    message
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.starts_with('|'))
-        .collect::<Vec<_>>()
-        .join(" ")
+    let is_source = |l: &str| {
+        l.starts_with('|')
+            || l.split_once(" |").is_some_and(|(n, _)| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
+    };
+    message.lines().map(str::trim).filter(|l| !l.is_empty() && !is_source(l)).collect::<Vec<_>>().join(" ")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn toml_diagnostics_fold_into_the_position_and_the_reason() {
+        let e = toml::from_str::<toml::Table>("a = 1\nb = = 2\n").unwrap_err().to_string();
+        let line = one_line(&e);
+        assert!(line.starts_with("TOML parse error at line 2"), "{line}");
+        assert!(!line.contains(" | ") && !line.contains('^') && !line.contains('\n'), "{line}");
+    }
 }
