@@ -23,9 +23,10 @@ pub struct FuzzReport {
     pub missed_rejections: u64,
 }
 
-/// One fuzzed number: usually a plausible value in `[-scale, scale]`, sometimes a hostile one.
+/// One fuzzed number: a plausible value in `[-scale, scale]` 7 times in 8, else a hostile one
+/// (NaN, an infinity, zero, a denormal, huge, or twice the gyro limit).
 fn component<R: Real>(rng: &mut SplitMix64, scale: f64) -> R {
-    let pick = rng.next_u64() % 24;
+    let pick = rng.next_u64() % 64;
     let v = match pick {
         0 => f64::NAN,
         1 => f64::INFINITY,

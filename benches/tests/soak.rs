@@ -20,8 +20,8 @@ fn one_hour_soak_keeps_norm_and_error_bounded() {
         assert_eq!(r.rejected_samples, 0, "{name}");
         assert!(r.max_norm_error < 1e-5, "{name}: norm error {}", r.max_norm_error);
         if name != "gyro-only" {
-            assert!(r.rmse_total_deg < 3.0, "{name}: {r:?}");
-            assert!(r.max_total_deg < 8.0, "{name}: {r:?}");
+            assert!(r.rmse_total_deg < 1.0, "{name}: {r:?}");
+            assert!(r.max_total_deg < 3.0, "{name}: {r:?}");
         }
     }
 }

@@ -14,7 +14,8 @@
 //! Work: trials and flights are loaded one at a time (so memory is one trial's), and all
 //! parameter sets run on it in parallel (rayon, all cores) with a progress bar (hidden off a
 //! terminal). Outputs, each written atomically into DIR: `summary.json` (the grid, the data, the
-//! best set with its per-trial and per-group scores), `grid.csv` (one row per parameter set) and
+//! best set with its per-trial and per-group scores, and `files`: the other two with their sizes;
+//! written last), `grid.csv` (one row per parameter set) and
 //! `heatmap.png` ([`crate::sweep_plot`]).
 
 use std::collections::BTreeMap;
@@ -35,7 +36,7 @@ use crate::drive::run_estimator;
 use crate::error::CliError;
 use crate::estimators::EstimatorSpec;
 use crate::io::limits::MAX_SWEEP_RUNS;
-use crate::io::{check_distinct, clean_leftover_temps, replace_atomically, write_atomically};
+use crate::io::{OutputFile, check_distinct, clean_leftover_temps, replace_atomically, write_atomically};
 use crate::progress::Progress;
 use crate::scenario::{LoadedConfig, load_config};
 use crate::sweep_grid::{Grid, value_text};
@@ -131,7 +132,13 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     replace_atomically(&out.join("heatmap.png"), |tmp| {
         crate::sweep_plot::write_heatmap(tmp, &grid, &result)
     })?;
-    let summary = summary_json(&grid, &result, best, runs);
+    let mut summary = summary_json(&grid, &result, best, runs);
+    // Written last, listing the files of this sweep (a reader can tell an interrupted one).
+    let files = ["grid.csv", "heatmap.png"]
+        .map(|n| OutputFile::of(&out, n))
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?;
+    summary["files"] = serde_json::to_value(files).unwrap_or_default();
     write_atomically(&out.join("summary.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &summary).map_err(std::io::Error::other)?;
         w.write_all(b"\n")

@@ -28,6 +28,13 @@ fn run_smoke_writes_every_output() {
     let s: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("summary.json")).unwrap()).unwrap();
     assert_eq!(s["samples"], 3600);
+    // summary.json, written last, lists every other file of the run with its size.
+    let files = s["files"].as_array().unwrap();
+    assert_eq!(files.len(), 10);
+    for f in files {
+        let path = dir.path().join(f["name"].as_str().unwrap());
+        assert_eq!(f["bytes"], std::fs::metadata(&path).unwrap().len(), "{f}");
+    }
     let e = &s["estimators"]["pi-slerp"];
     for axis in ["roll", "pitch", "yaw", "total"] {
         assert!(e["rmse_deg"][axis].as_f64().unwrap().is_finite());

@@ -80,6 +80,10 @@ fn trial_and_flight_grid_writes_summary_csv_and_heatmap() {
     let s = json(&out.join("summary.json"));
     assert_eq!(s["parameter_sets"], 8);
     assert_eq!(s["runs"], 16);
+    let files: Vec<&str> =
+        s["files"].as_array().unwrap().iter().map(|f| f["name"].as_str().unwrap()).collect();
+    assert_eq!(files, ["grid.csv", "heatmap.png"]);
+    assert_eq!(s["files"][0]["bytes"], std::fs::metadata(out.join("grid.csv")).unwrap().len());
     assert_eq!(s["data"]["items"], serde_json::json!([EXCERPT, "smoke"]));
     assert_eq!(s["best"]["mean_total_rmse_deg"].as_f64().unwrap(), best.1);
     let row = &rows[best.0 + 1];
