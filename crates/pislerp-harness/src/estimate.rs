@@ -1,15 +1,14 @@
 //! `pislerp estimate`: one estimator over a recorded sensor stream.
 
-use std::path::Path;
-
 use pislerp_estimator::Initialisation;
 use serde::Deserialize;
 
 use crate::cli::EstimateArgs;
-use crate::drive::run_estimator;
+use crate::drive::{run_estimator, unusable_airspeed_rows};
 use crate::error::CliError;
 use crate::estimators::EstimatorSpec;
-use crate::output::{Summary, write_atomically, write_estimates_at};
+use crate::io::{OutputFile, check_distinct, one_line, read_toml, write_atomically};
+use crate::output::{Summary, write_estimates_at};
 use crate::reference::{FieldConfig, reference_field};
 use crate::run_cmd::error_table;
 use crate::scoring::{TimeWindow, score};
@@ -24,24 +23,6 @@ struct EstimateConfig {
     #[serde(default)]
     estimator: toml::Table,
     field: Option<FieldConfig>,
-}
-
-/// Reads a TOML file, naming the file in errors (toml's messages give line and key).
-pub fn read_toml<T: serde::de::DeserializeOwned>(path: &Path) -> Result<T, CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::new(format!("{}: cannot read: {e}", path.display())))?;
-    toml::from_str(&text)
-        .map_err(|e| CliError::new(format!("{}: {}", path.display(), one_line(&e.to_string()))))
-}
-
-/// toml's multi-line diagnostics folded into one line.
-pub fn one_line(message: &str) -> String {
-    message
-        .lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty() && !l.starts_with('|'))
-        .collect::<Vec<_>>()
-        .join(" ")
 }
 
 fn spec_from(args: &EstimateArgs) -> Result<(EstimatorSpec, Option<FieldConfig>), CliError> {
@@ -71,20 +52,29 @@ fn spec_from(args: &EstimateArgs) -> Result<(EstimatorSpec, Option<FieldConfig>)
         table.insert("preset".into(), toml::Value::String("paper".into()));
         table.entry("label").or_insert(toml::Value::String("pi-slerp-paper".into()));
     }
-    let spec = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| {
+    let spec: EstimatorSpec = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| {
         CliError::new(format!("{}: [estimator]: {}", path.display(), one_line(&e.to_string())))
     })?;
+    // The parameters' values, checked now so that a bad one is named with its file.
+    spec.build(0.01, Initialisation::FirstSample)
+        .map_err(|e| CliError::new(format!("{}: [estimator] {}", path.display(), e.message)))?;
     Ok((spec, cfg.field))
 }
 
 /// Runs the command.
 pub fn run(args: &EstimateArgs) -> Result<(), CliError> {
+    let mut inputs = vec![("--input", args.input.as_path())];
+    inputs.extend(args.config.as_deref().map(|c| ("--config", c)));
+    let mut outputs = vec![("--out", args.out.as_path())];
+    outputs.extend(args.summary.as_deref().map(|s| ("--summary", s)));
+    check_distinct(&inputs, &outputs)?;
     let (spec, field) = spec_from(args)?;
     let stream = read_stream_file(&args.input, args.skip_bad_rows)?;
     for p in &stream.skipped {
         eprintln!("pislerp: warning: {}: line {}: skipped: {}", args.input.display(), p.line, p.reason);
     }
     let init = match (args.init_from_truth, stream.rows[0].truth) {
+        // Stream rows hold finite unit truth quaternions (checked when read, naming the line).
         (true, Some(q)) => Initialisation::Given(q),
         (true, None) => {
             return Err(CliError::new(format!(
@@ -94,8 +84,14 @@ pub fn run(args: &EstimateArgs) -> Result<(), CliError> {
         }
         (false, _) => Initialisation::FirstSample,
     };
-    let mag_ref = reference_field(&stream.rows, args.date.as_deref(), field.as_ref())
-        .map_err(|e| CliError::new(format!("{}: {}", args.input.display(), e.message)))?;
+    let mag_ref = reference_field(&stream.rows, args.date.as_deref(), field.as_ref()).map_err(|e| {
+        // A `[field]` error is about the config file; the others about the stream.
+        let file = match &args.config {
+            Some(c) if e.message.starts_with("[field]") => c.display(),
+            _ => args.input.display(),
+        };
+        CliError::new(format!("{file}: {}", e.message))
+    })?;
     let window = match &args.window {
         Some(w) => TimeWindow::parse(w).map_err(CliError::new)?,
         None => TimeWindow::default(),
@@ -118,8 +114,23 @@ pub fn run(args: &EstimateArgs) -> Result<(), CliError> {
     }
     let skipped = stream.skipped.len() as u64;
     if let Some(summary_path) = &args.summary {
-        let mut summary = Summary::from_runs(stream.rows.len() as u64, std::slice::from_ref(&run), skipped);
+        let airspeed = unusable_airspeed_rows(&stream.rows);
+        let mut summary =
+            Summary::from_runs(stream.rows.len() as u64, std::slice::from_ref(&run), skipped, airspeed);
         summary.reference = scored.as_ref().map(|s| s.kind.json_name());
+        // The estimate CSV, named as a summary reader finds it: relative to the summary when in
+        // the same directory, else as given.
+        let dir_of = |p: &std::path::Path| {
+            let d = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+            std::path::absolute(d).ok()
+        };
+        let same_dir = dir_of(&args.out) == dir_of(summary_path);
+        let out_name = match (same_dir, args.out.file_name()) {
+            (true, Some(n)) => n.to_string_lossy().into_owned(),
+            _ => args.out.display().to_string(),
+        };
+        let bytes = std::fs::metadata(&args.out).map(|m| m.len()).unwrap_or(0);
+        summary.files.push(OutputFile { name: out_name, bytes });
         summary.write(summary_path)?;
     }
     if let (Some(dir), Some(s)) = (&args.plots, &scored) {

@@ -23,6 +23,7 @@ pub mod estimators;
 pub mod family;
 pub mod field;
 pub mod import;
+pub mod io;
 pub mod metrics;
 pub mod output;
 pub mod plots;
@@ -36,6 +37,7 @@ pub mod stream;
 pub mod sweep_cmd;
 pub mod sweep_grid;
 pub mod sweep_plot;
+pub mod sweep_result;
 pub mod table;
 
 pub use error::CliError;

@@ -14,6 +14,7 @@ use rayon::prelude::*;
 
 use crate::drive::EstimatorRun;
 use crate::error::CliError;
+use crate::io::replace_atomically;
 use crate::metrics::AttitudeError;
 use crate::scenario::Scenario;
 use crate::scoring::Scored;
@@ -73,9 +74,14 @@ fn envelope(points: &[(f64, f64)], columns: usize) -> Vec<(f64, f64)> {
 /// The indices of the estimators of the per-axis error plots (the paper's pair): gyro-only and
 /// pi-slerp when the run has them, else the first two.
 pub fn plotted(runs: &[EstimatorRun]) -> Vec<usize> {
+    plotted_labels(&runs.iter().map(|r| r.label.clone()).collect::<Vec<_>>())
+}
+
+/// [`plotted`] from the estimators' labels.
+pub fn plotted_labels(labels: &[String]) -> Vec<usize> {
     let pick: Vec<usize> =
-        (0..runs.len()).filter(|&k| runs[k].label == "gyro-only" || runs[k].label == "pi-slerp").collect();
-    if pick.is_empty() { (0..runs.len().min(2)).collect() } else { pick }
+        (0..labels.len()).filter(|&k| labels[k] == "gyro-only" || labels[k] == "pi-slerp").collect();
+    if pick.is_empty() { (0..labels.len().min(2)).collect() } else { pick }
 }
 
 /// Axis `axis` of an error (0 roll, 1 pitch, 2 yaw, 3 total), deg.
@@ -91,7 +97,18 @@ fn legend(run: &EstimatorRun, axis: usize) -> String {
     }
 }
 
-/// Writes into `dir`, drawn in parallel: `error_yaw.png`, `error_pitch.png`, `error_roll.png`
+/// The files [`write_all`] writes into its directory.
+pub const PLOT_FILES: [&str; 6] = [
+    "error_yaw.png",
+    "error_pitch.png",
+    "error_roll.png",
+    "error_total.png",
+    "track.png",
+    "error_histogram.png",
+];
+
+/// Writes into `dir`, each atomically (drawn into a temporary file renamed into place:
+/// [`replace_atomically`]), drawn in parallel: `error_yaw.png`, `error_pitch.png`, `error_roll.png`
 /// (the [`plotted`] pair against time in minutes, the paper's figures 5-7), `error_total.png`
 /// (the total error of every estimator, log scale), `track.png` and `error_histogram.png`.
 pub fn write_all(dir: &Path, scenario: &Scenario, runs: &[EstimatorRun]) -> Result<(), CliError> {
@@ -111,31 +128,35 @@ pub fn write_all(dir: &Path, scenario: &Scenario, runs: &[EstimatorRun]) -> Resu
     let axis_chart = |axis: usize, name: &str| {
         let path = dir.join(format!("error_{name}.png"));
         let title = format!("{name} error against time");
-        line_chart(
-            &path,
-            &title,
-            "time (min)",
-            &format!("{name} error (deg)"),
-            &series(axis, &shown),
-            Layout::TimeSeries,
-        )
+        replace_atomically(&path, |tmp| {
+            line_chart(
+                tmp,
+                &title,
+                "time (min)",
+                &format!("{name} error (deg)"),
+                &series(axis, &shown),
+                Layout::TimeSeries,
+            )
+        })
     };
     let jobs: Vec<Box<dyn Fn() -> Result<(), CliError> + Send + Sync + '_>> = vec![
         Box::new(|| axis_chart(2, "yaw")),
         Box::new(|| axis_chart(1, "pitch")),
         Box::new(|| axis_chart(0, "roll")),
         Box::new(|| {
-            line_chart(
-                &dir.join("error_total.png"),
-                "total error of every estimator against time",
-                "time (min)",
-                "total error (deg, log scale)",
-                &series(3, &every),
-                Layout::LogTimeSeries,
-            )
+            replace_atomically(&dir.join("error_total.png"), |tmp| {
+                line_chart(
+                    tmp,
+                    "total error of every estimator against time",
+                    "time (min)",
+                    "total error (deg, log scale)",
+                    &series(3, &every),
+                    Layout::LogTimeSeries,
+                )
+            })
         }),
-        Box::new(|| track_chart(&dir.join("track.png"), scenario)),
-        Box::new(|| histogram_chart(&dir.join("error_histogram.png"), runs)),
+        Box::new(|| replace_atomically(&dir.join("track.png"), |tmp| track_chart(tmp, scenario))),
+        Box::new(|| replace_atomically(&dir.join("error_histogram.png"), |tmp| histogram_chart(tmp, runs))),
     ];
     jobs.par_iter().map(|job| job()).collect()
 }
@@ -162,14 +183,16 @@ pub fn write_error_plots(dir: &Path, rows: &[StreamRow], runs: &[(&str, &Scored)
             })
             .collect();
         let path = dir.join(format!("error_{name}.png"));
-        line_chart(
-            &path,
-            &format!("{name} error {against}"),
-            "time (s)",
-            &format!("{name} error (deg)"),
-            &series,
-            Layout::TimeSeries,
-        )?;
+        replace_atomically(&path, |tmp| {
+            line_chart(
+                tmp,
+                &format!("{name} error {against}"),
+                "time (s)",
+                &format!("{name} error (deg)"),
+                &series,
+                Layout::TimeSeries,
+            )
+        })?;
     }
     Ok(())
 }

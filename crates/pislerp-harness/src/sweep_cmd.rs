@@ -14,7 +14,8 @@
 //! Work: trials and flights are loaded one at a time (so memory is one trial's), and all
 //! parameter sets run on it in parallel (rayon, all cores) with a progress bar (hidden off a
 //! terminal). Outputs, each written atomically into DIR: `summary.json` (the grid, the data, the
-//! best set with its per-trial and per-group scores), `grid.csv` (one row per parameter set) and
+//! best set with its per-trial and per-group scores, and `files`: the other two with their sizes;
+//! written last), `grid.csv` (one row per parameter set) and
 //! `heatmap.png` ([`crate::sweep_plot`]).
 
 use std::collections::BTreeMap;
@@ -34,10 +35,12 @@ use crate::cli::SweepArgs;
 use crate::drive::run_estimator;
 use crate::error::CliError;
 use crate::estimators::EstimatorSpec;
-use crate::output::write_atomically;
+use crate::io::limits::MAX_SWEEP_RUNS;
+use crate::io::{OutputFile, check_distinct, clean_leftover_temps, replace_atomically, write_atomically};
 use crate::progress::Progress;
 use crate::scenario::{LoadedConfig, load_config};
 use crate::sweep_grid::{Grid, value_text};
+pub use crate::sweep_result::{SweepResult, best_index};
 use crate::table::{Align, Table};
 
 /// Most estimator runs (parameter sets x trials and flights) without an explicit `--max-runs`.
@@ -51,66 +54,6 @@ enum Source {
     Flight { config: usize, index: u32, name: String },
 }
 
-/// The whole grid's scores.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SweepResult {
-    /// Trial and flight names, in data-set order.
-    pub items: Vec<String>,
-    /// `scores[k][i]`: parameter set `k` on item `i`, deg (NaN when nothing was scored).
-    pub scores: Vec<Vec<f64>>,
-    /// BROAD groups (from `trials.json`) and their trials among the items.
-    pub groups: Groups,
-}
-
-impl SweepResult {
-    /// The mean over items of parameter set `k` (NaN when any item is NaN).
-    pub fn mean(&self, k: usize) -> f64 {
-        mean(self.scores[k].iter().copied())
-    }
-
-    /// The mean of parameter set `k` over each group's items present, one per group in group
-    /// order (NaN for a group with none).
-    pub fn group_means(&self, k: usize) -> Vec<(String, f64)> {
-        self.groups
-            .iter()
-            .map(|(g, members)| {
-                let v = members
-                    .iter()
-                    .filter_map(|m| self.items.iter().position(|i| i == m))
-                    .map(|i| self.scores[k][i]);
-                (g.clone(), mean(v))
-            })
-            .collect()
-    }
-
-    /// The best common parameter set: the lowest finite mean, the first in grid order on a tie.
-    pub fn best(&self) -> Option<usize> {
-        best_index(&(0..self.scores.len()).map(|k| self.mean(k)).collect::<Vec<_>>())
-    }
-}
-
-fn mean(v: impl IntoIterator<Item = f64>) -> f64 {
-    let (mut n, mut s) = (0.0, 0.0);
-    for x in v {
-        n += 1.0;
-        s += x;
-    }
-    s / n
-}
-
-/// The index of the lowest finite value (the first of equal ones), `None` when none is finite.
-pub fn best_index(means: &[f64]) -> Option<usize> {
-    means
-        .iter()
-        .enumerate()
-        .filter(|(_, m)| m.is_finite())
-        .fold(None, |best: Option<(usize, f64)>, (k, m)| match best {
-            Some((_, b)) if b <= *m => best,
-            _ => Some((k, *m)),
-        })
-        .map(|(k, _)| k)
-}
-
 /// The command.
 pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let started = Instant::now();
@@ -122,8 +65,24 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         grid.data.run_configs.iter().map(|p| load_config(Some(p))).collect::<Result<_, _>>()?;
     let sources = sources(&grid, &configs)?;
     let sets = grid.len();
-    let runs = (sets as u64).saturating_mul(sources.len() as u64);
     let limit = args.max_runs.unwrap_or(DEFAULT_MAX_RUNS);
+    if limit > MAX_SWEEP_RUNS {
+        return Err(CliError::new(format!(
+            "--max-runs {limit}: at most {MAX_SWEEP_RUNS} (the results of every run are held in memory)"
+        )));
+    }
+    let runs = match grid.checked_len().and_then(|n| (n as u64).checked_mul(sources.len() as u64)) {
+        Some(runs) => runs,
+        None => {
+            return Err(CliError::new(format!(
+                "{}: the grid is {} parameter sets ({}) x {} trials/flights, more than 2^64 runs; the limit is {limit}",
+                grid.origin,
+                grid.approximate_len(),
+                grid.shape(),
+                sources.len()
+            )));
+        }
+    };
     if runs > limit {
         return Err(CliError::new(format!(
             "{}: the grid is {} = {} parameter sets x {} trials/flights = {runs} runs, more than {} {limit}; pass --max-runs {runs} (or more) to run it",
@@ -136,8 +95,23 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     }
     let specs = grid.specs()?;
     let out = args.out.clone().unwrap_or_else(|| default_out(&args.grid));
+    let outputs = ["summary.json", "grid.csv", "heatmap.png"].map(|n| out.join(n));
+    let mut inputs: Vec<(&str, &Path)> = vec![("GRID", args.grid.as_path())];
+    inputs.extend(grid.data.run_configs.iter().map(|p| ("a [data] run config", p.as_path())));
+    let plans: Vec<PathBuf> = configs.iter().filter_map(LoadedConfig::plan_path).collect();
+    inputs.extend(plans.iter().map(|p| ("a [flight] plan", p.as_path())));
+    let trials: Vec<PathBuf> = sources
+        .iter()
+        .filter_map(|s| match s {
+            Source::Trial(f) => Some(f.clone()),
+            _ => None,
+        })
+        .collect();
+    inputs.extend(trials.iter().map(|p| ("a BROAD trial", p.as_path())));
+    check_distinct(&inputs, &outputs.each_ref().map(|p| ("an output of --out", p.as_path())))?;
     std::fs::create_dir_all(&out)
         .map_err(|e| CliError::new(format!("{}: cannot create the output directory: {e}", out.display())))?;
+    clean_leftover_temps(&out);
     let groups = match &grid.data.broad {
         Some(dir) => read_groups(dir)?,
         None => Vec::new(),
@@ -156,8 +130,16 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let result = result?;
     let best = result.best();
     write_atomically(&out.join("grid.csv"), |w| write_csv(w, &grid, &result))?;
-    crate::sweep_plot::write_heatmap(&out.join("heatmap.png"), &grid, &result)?;
-    let summary = summary_json(&grid, &result, best, runs);
+    replace_atomically(&out.join("heatmap.png"), |tmp| {
+        crate::sweep_plot::write_heatmap(tmp, &grid, &result)
+    })?;
+    let mut summary = summary_json(&grid, &result, best, runs);
+    // Written last, listing the files of this sweep (a reader can tell an interrupted one).
+    let files = ["grid.csv", "heatmap.png"]
+        .map(|n| OutputFile::of(&out, n))
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?;
+    summary["files"] = serde_json::to_value(files).unwrap_or_default();
     write_atomically(&out.join("summary.json"), |w| {
         serde_json::to_writer_pretty(&mut *w, &summary).map_err(std::io::Error::other)?;
         w.write_all(b"\n")

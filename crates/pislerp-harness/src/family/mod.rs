@@ -21,8 +21,8 @@ use crate::cli::FamilyArgs;
 use crate::drive::run_estimator;
 use crate::error::CliError;
 use crate::estimators::EstimatorSpec;
+use crate::io::write_atomically;
 use crate::metrics::AxisValues;
-use crate::output::write_atomically;
 use crate::progress::Progress;
 use crate::scenario::LoadedConfig;
 

@@ -18,7 +18,7 @@ use super::mag_scale::fit_sphere;
 use super::resample::Readings;
 use super::sensor_log::{ImuSample, SensorLog};
 use crate::error::CliError;
-use crate::estimate::read_toml;
+use crate::io::read_toml;
 use crate::reference::{FieldConfig, reference_field};
 use crate::stream::StreamRow;
 

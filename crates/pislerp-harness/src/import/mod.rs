@@ -19,7 +19,7 @@ use std::path::Path;
 use crate::cli::ImportCommand;
 use crate::drive::nominal_dt_s;
 use crate::error::CliError;
-use crate::output::write_atomically;
+use crate::io::write_atomically;
 use crate::stream::{StreamRow, write_stream};
 use sensor_log::Window;
 
