@@ -96,7 +96,9 @@ pub struct EstimateArgs {
     /// Sensor-stream CSV to read.
     #[arg(long)]
     pub input: PathBuf,
-    /// Estimator name: `gyro-only`, `pi-slerp`, `pi-slerp-paper`, `mahony` or `madgwick`. Required.
+    /// Estimator name: `gyro-only`, `pi-slerp` (the fixed-wing set), `pi-slerp-hand-held` (rest
+    /// without an airspeed: a hand-held or bench log, or a multicopter), `pi-slerp-consumer`,
+    /// `pi-slerp-paper`, `mahony` or `madgwick`. Required.
     #[arg(long)]
     pub estimator: String,
     /// Estimator parameters (TOML: an `[estimator]` table, and a `[field]` table with position and

@@ -48,9 +48,13 @@ fn spec_from(args: &EstimateArgs) -> Result<(EstimatorSpec, Option<FieldConfig>)
         )));
     }
     table.insert("name".into(), toml::Value::String(kind.into()));
-    if args.estimator == "pi-slerp-paper" && !table.contains_key("preset") {
-        table.insert("preset".into(), toml::Value::String("paper".into()));
-        table.entry("label").or_insert(toml::Value::String("pi-slerp-paper".into()));
+    for (name, preset) in
+        [("pi-slerp-paper", "paper"), ("pi-slerp-hand-held", "hand-held"), ("pi-slerp-consumer", "consumer")]
+    {
+        if args.estimator == name && !table.contains_key("preset") {
+            table.insert("preset".into(), toml::Value::String(preset.into()));
+            table.entry("label").or_insert(toml::Value::String(name.into()));
+        }
     }
     let spec: EstimatorSpec = toml::Value::Table(table).try_into().map_err(|e: toml::de::Error| {
         CliError::new(format!("{}: [estimator]: {}", path.display(), one_line(&e.to_string())))

@@ -232,10 +232,20 @@ impl EstimatorSpec {
                 preset: Some(Preset::Paper),
                 ..Default::default()
             }))),
+            "pi-slerp-hand-held" => Ok(Self::PiSlerp(Box::new(PiSlerpSpec {
+                label: Some("pi-slerp-hand-held".into()),
+                preset: Some(Preset::HandHeld),
+                ..Default::default()
+            }))),
+            "pi-slerp-consumer" => Ok(Self::PiSlerp(Box::new(PiSlerpSpec {
+                label: Some("pi-slerp-consumer".into()),
+                preset: Some(Preset::Consumer),
+                ..Default::default()
+            }))),
             "mahony" => Ok(Self::Mahony(MahonySpec::default())),
             "madgwick" => Ok(Self::Madgwick(MadgwickSpec::default())),
             other => Err(CliError::new(format!(
-                "unknown estimator `{other}` (expected gyro-only, pi-slerp, pi-slerp-paper, mahony or madgwick)"
+                "unknown estimator `{other}` (expected gyro-only, pi-slerp, pi-slerp-hand-held, pi-slerp-consumer, pi-slerp-paper, mahony or madgwick)"
             ))),
         }
     }

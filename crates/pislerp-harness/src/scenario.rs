@@ -142,7 +142,7 @@ impl<'de> Deserialize<'de> for EstimatesCsv {
         impl serde::de::Visitor<'_> for Choice {
             type Value = EstimatesCsv;
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("\"all\", \"plotted\" or \"none\" (or true for all, false for none)")
+                f.write_str("[output] estimates_csv: \"all\", \"plotted\" or \"none\" (or true for all, false for none)")
             }
             fn visit_bool<E: serde::de::Error>(self, v: bool) -> Result<EstimatesCsv, E> {
                 Ok(if v { EstimatesCsv::All } else { EstimatesCsv::None })

@@ -341,7 +341,8 @@ pub fn write_stream_at(rows: &[StreamRow], mut out: impl Write, precision: Preci
         group(vel, r.vel_ned_m_s.map(|v| v.to_array()).as_ref().map(|v| &v[..]), &[Value; 3]);
         group(reference, r.reference.map(quat).as_ref().map(|q| &q[..]), &[Quaternion; 4]);
         group(gps_vel, r.gps_vel_ned_m_s.map(|v| v.to_array()).as_ref().map(|v| &v[..]), &[Value; 3]);
-        group(year, r.decimal_year.as_ref().map(std::slice::from_ref), &[Value]);
+        // A date, like the time, as given (the shortest text that reads back to the same value).
+        group(year, r.decimal_year.as_ref().map(std::slice::from_ref), &[Time]);
         line.pop();
         line.push('\n');
         out.write_all(line.as_bytes())?;

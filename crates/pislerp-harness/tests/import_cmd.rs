@@ -177,7 +177,7 @@ fn estimate_agrees_with_ekf2_in_tilt_and_reports_against_the_log() {
         "--input",
         input.to_str().unwrap(),
         "--estimator",
-        "pi-slerp",
+        "pi-slerp-hand-held",
         "--out",
         est.to_str().unwrap(),
         "--summary",
@@ -186,7 +186,7 @@ fn estimate_agrees_with_ekf2_in_tilt_and_reports_against_the_log() {
     assert!(stdout.contains("RMSE against the log's estimator (17069 rows scored)"), "{stdout}");
     let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&sum).unwrap()).unwrap();
     assert_eq!(summary["reference"], "log");
-    assert!(summary["estimators"]["pi-slerp"]["rmse_deg"]["total"].as_f64().unwrap() < 2.0);
+    assert!(summary["estimators"]["pi-slerp-hand-held"]["rmse_deg"]["total"].as_f64().unwrap() < 2.0);
     // Tilt against EKF2 wherever the vehicle turns slower than 0.5 rad/s (every row of this log
     // but its hardest manoeuvres, 16,366 of 17,069): measured RMSE 0.29 deg, largest 1.03 deg.
     let q = read_estimates(&est);
@@ -388,7 +388,8 @@ fn a_simulated_stream_survives_a_round_trip_through_the_research_log_map() {
         let (p, q) = (o.position.unwrap(), b.position.unwrap());
         assert!((0..3).all(|k| close(p[k], q[k])), "{p:?} {q:?}");
         let angle = pislerp_quat::angle_between(o.truth.unwrap(), b.reference.unwrap());
-        assert!(angle < 1e-12, "{angle}");
+        // Quaternions are printed to 9 decimals (CONVENTIONS.md): equal to that precision.
+        assert!(angle < 1e-8, "{angle}");
         assert_eq!(b.decimal_year, pislerp_igrf::parse_date("2024-06-15").ok());
     }
 }
@@ -445,7 +446,8 @@ fn the_ardupilot_map_reads_mavlogdump_csvs_of_instance_zero() {
     assert!(rows.iter().all(|r| r.airspeed_m_s == Some(-1.5)));
     assert!(rows.iter().all(|r| r.position == Some([-35.36, 149.16, 584.1])));
     let e = pislerp_quat::to_euler_zyx(rows[100].reference.unwrap());
-    assert!((e.roll_rad.to_degrees() - 2.0).abs() < 1e-9 && (e.yaw_rad.to_degrees() + 10.0).abs() < 1e-9);
+    // The stream's quaternions carry 9 decimals (CONVENTIONS.md): 1e-9 of a unit quaternion.
+    assert!((e.roll_rad.to_degrees() - 2.0).abs() < 1e-6 && (e.yaw_rad.to_degrees() + 10.0).abs() < 1e-6);
 }
 
 #[test]

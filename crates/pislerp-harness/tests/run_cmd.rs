@@ -21,7 +21,14 @@ fn run_smoke_writes_every_output() {
         let csv = std::fs::read_to_string(dir.path().join(format!("estimates_{name}.csv"))).unwrap();
         assert_eq!(csv.lines().count(), 3601, "{name}");
     }
-    for png in ["error_yaw.png", "error_pitch.png", "error_roll.png", "track.png", "error_histogram.png"] {
+    for png in [
+        "error_yaw.png",
+        "error_pitch.png",
+        "error_roll.png",
+        "error_total.png",
+        "track.png",
+        "error_histogram.png",
+    ] {
         let bytes = std::fs::read(dir.path().join(png)).unwrap();
         assert!(bytes.starts_with(b"\x89PNG") && bytes.len() > 5_000, "{png}");
     }
@@ -30,7 +37,7 @@ fn run_smoke_writes_every_output() {
     assert_eq!(s["samples"], 3600);
     // summary.json, written last, lists every other file of the run with its size.
     let files = s["files"].as_array().unwrap();
-    assert_eq!(files.len(), 10);
+    assert_eq!(files.len(), 11);
     for f in files {
         let path = dir.path().join(f["name"].as_str().unwrap());
         assert_eq!(f["bytes"], std::fs::metadata(&path).unwrap().len(), "{f}");
