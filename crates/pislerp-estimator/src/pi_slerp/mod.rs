@@ -474,7 +474,7 @@ fn still<R: Real>(gyr: R::Vec3, acc: Option<R::Vec3>, airspeed_m_s: Option<R>, k
         n2 >= k.rest_acc2.0 && n2 <= k.rest_acc2.1
     });
     let grounded = match airspeed_m_s.filter(|v| v.is_finite()) {
-        Some(v) => v <= k.rest_max_airspeed_m_s,
+        Some(_) => !flying(airspeed_m_s, k),
         None => k.rest_without_airspeed,
     };
     still_gyro && still_acc && grounded

@@ -7,7 +7,8 @@ use serde::Deserialize;
 
 use crate::error::CliError;
 use crate::estimators::EstimatorSpec;
-use crate::scenario::{LoadedConfig, load_config};
+use crate::io::read_toml;
+use crate::scenario::{LoadedConfig, check_labels, load_config};
 
 /// Which half of the family a flight belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, serde::Serialize)]
@@ -85,18 +86,10 @@ pub struct FamilyFile {
 /// The estimators of a family without `[[estimators]]`.
 const DEFAULT_ESTIMATORS: [&str; 3] = ["gyro-only", "pi-slerp", "pi-slerp-paper"];
 
-fn toml_error(file: &Path, e: &toml::de::Error) -> CliError {
-    CliError::new(format!("{}: {}", file.display(), e.to_string().lines().collect::<Vec<_>>().join(" ")))
-}
-
-fn read(file: &Path) -> Result<String, CliError> {
-    std::fs::read_to_string(file).map_err(|e| CliError::new(format!("{}: cannot read: {e}", file.display())))
-}
-
 impl FamilyFile {
     /// Reads and checks a family file.
     pub fn load(path: &Path) -> Result<Self, CliError> {
-        let parsed: FamilyToml = toml::from_str(&read(path)?).map_err(|e| toml_error(path, &e))?;
+        let parsed: FamilyToml = read_toml(path)?;
         if parsed.flights.is_empty() {
             return Err(CliError::new(format!(
                 "{}: [[flights]]: at least one flight is needed",
@@ -125,7 +118,7 @@ impl FamilyFile {
         } else {
             parsed.estimators
         };
-        check_labels(path, &estimators)?;
+        check_labels(estimators.iter().map(EstimatorSpec::label), &path.display().to_string())?;
         Ok(Self { runs: parsed.runs, estimators, flights })
     }
 }
@@ -137,28 +130,15 @@ pub fn estimators_file(path: &Path) -> Result<Vec<EstimatorSpec>, CliError> {
     struct List {
         estimators: Vec<EstimatorSpec>,
     }
-    let list: List = toml::from_str(&read(path)?).map_err(|e| toml_error(path, &e))?;
+    let list: List = read_toml(path)?;
     if list.estimators.is_empty() {
         return Err(CliError::new(format!(
             "{}: [[estimators]]: at least one estimator is needed",
             path.display()
         )));
     }
-    check_labels(path, &list.estimators)?;
+    check_labels(list.estimators.iter().map(EstimatorSpec::label), &path.display().to_string())?;
     Ok(list.estimators)
-}
-
-fn check_labels(path: &Path, specs: &[EstimatorSpec]) -> Result<(), CliError> {
-    let labels: Vec<String> = specs.iter().map(EstimatorSpec::label).collect();
-    for (i, l) in labels.iter().enumerate() {
-        if labels[..i].contains(l) {
-            return Err(CliError::new(format!(
-                "{}: [[estimators]]: two estimators labelled `{l}` (give one a `label`)",
-                path.display()
-            )));
-        }
-    }
-    Ok(())
 }
 
 /// `out/family-<family file stem>`.
