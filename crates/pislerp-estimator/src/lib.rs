@@ -1,3 +1,7 @@
+#![doc = include_str!("../README.md")]
+//!
+//! # Items
+//!
 //! pislerp-estimator: attitude estimators for a MEMS IMU and magnetometer, behind one trait.
 //!
 //! - [`PiSlerp`] (`pi-slerp`): the filter of "Attitude estimation using MEMS IMU and
