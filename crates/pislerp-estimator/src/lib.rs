@@ -1,6 +1,6 @@
 #![doc = include_str!("../README.md")]
 //!
-//! # Items
+//! # Crate overview
 //!
 //! pislerp-estimator: attitude estimators for a MEMS IMU and magnetometer, behind one trait.
 //!

@@ -1,3 +1,7 @@
+#![doc = include_str!("../README.md")]
+//!
+//! # Crate overview
+//!
 //! pislerp-flight: the source of flight truth for pislerp ("our X-Plane").
 //!
 //! A six-degree-of-freedom simulation of the Aerosonde small UAV (Beard & McLain, *Small Unmanned
@@ -15,11 +19,7 @@
 //! Output: [`TruthSample`] per sample (time, attitude body FRD -> NED, body rates, specific force,
 //! air-relative velocity, NED velocity, WGS84 position).
 //!
-//! ```
-//! let plan = pislerp_flight::FlightPlan::builtin("smoke").unwrap();
-//! let truth = pislerp_flight::simulate(&plan).unwrap();
-//! assert_eq!(truth.len(), 3600); // 60 s at 60 Hz
-//! ```
+//! Examples: the quick start above.
 //!
 //! Self-consistency (tests in `tests/consistency.rs`, bounds stated there and in the README):
 //! integrating [`TruthSample::omega_increment_body_rad_s`] at the output rate reproduces the

@@ -1,3 +1,7 @@
+#![doc = include_str!("../README.md")]
+//!
+//! # Crate overview
+//!
 //! pislerp-igrf: the Earth's main magnetic field from IGRF-14 or WMM2025, exact and fast.
 //!
 //! The estimator of the paper (COBEM 2013, eqs. 6-7) references its magnetometer against the
@@ -8,23 +12,7 @@
 //! point, in `f64` or `f32`, without allocation per call. [`CachedField`] skips re-evaluation
 //! while the position and date have not moved enough to change the field by a set tolerance.
 //!
-//! ```
-//! use pislerp_igrf::{CachedField, FieldEvaluator, GeodeticPoint, GeomagneticModel, parse_date};
-//!
-//! let wmm = GeomagneticModel::wmm2025();
-//! let b = wmm.field(&GeodeticPoint::new(80.0, 0.0, 0.0), parse_date("2025-01-01")?)?;
-//! assert!((b.north_nt - 6521.6).abs() < 0.05); // official WMM2025 test value
-//!
-//! let igrf = GeomagneticModel::igrf14();
-//! let year = parse_date("2013-07-01")?; // or "2013.5"
-//! let p = GeodeticPoint::new(-23.5, -46.6, 800.0); // lat deg, lon deg, height above WGS84 m
-//! let mut eval = FieldEvaluator::new(&igrf); // reusable, no allocation per call
-//! let v = eval.field_vector(&p, year)?; // X, Y, Z only: the fastest call
-//! let mut cache = CachedField::new(&igrf, 10.0)?; // for the estimator: 10 nT tolerance
-//! let c = cache.field(&p, year)?;
-//! assert!((c.north_nt - v.north_nt).abs() < 1e-9);
-//! # Ok::<(), Box<dyn std::error::Error>>(())
-//! ```
+//! Examples: the quick start above.
 //!
 //! Depends on: `thiserror` (error types) and `wide` (safe SSE2 `f64x2`/`f32x4` pairs for the
 //! synthesis, the trigonometry and the time interpolation); no internal crates.

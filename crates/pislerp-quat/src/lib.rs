@@ -1,3 +1,7 @@
+#![doc = include_str!("../README.md")]
+//!
+//! # Crate overview
+//!
 //! pislerp-quat: the quaternion and SLERP math of attitude estimation.
 //!
 //! Everything the estimators of pislerp do on each step lives here: the gyro step, the rotation
@@ -11,18 +15,7 @@
 //! The algorithms are written once, generically over the [`Quaternion`] and [`Vector3`] traits,
 //! which are implemented for glam's two float families (`Quat`/`Vec3` and `DQuat`/`DVec3`); the
 //! scalar math (`sqrt`, `atan2`, ...) comes through [`Real`]. Monomorphisation makes the generic
-//! code as fast as hand-written glam code. The type of the argument picks the precision:
-//!
-//! ```
-//! use glam::{DQuat, Quat, Vec3};
-//! use pislerp_quat::{angle_between, exp, slerp};
-//!
-//! let a = Quat::IDENTITY;
-//! let b = exp(Vec3::new(0.0, 0.0, 1.0)); // 1 rad about z
-//! let half = slerp(a, b, 0.5);
-//! assert!((angle_between(a, half) - 0.5).abs() < 1e-6);
-//! let _also_f64 = slerp(DQuat::IDENTITY, DQuat::from_rotation_z(1.0), 0.5);
-//! ```
+//! code as fast as hand-written glam code (examples: the quick start above).
 //!
 //! # Speed: the crate's own trigonometry
 //!
@@ -33,7 +26,7 @@
 //! for SLERP half the time. They are within 1.6 ulp in f32 (1.84e-7 rad for the arctangent) and
 //! within 2.2e-16-4.4e-16 in f64, against libm's 0.5-1 ulp; arguments outside the polynomials'
 //! range fall back to libm. The exact gyro step and `exp` use their Taylor series at gyro-step
-//! angles, as before.
+//! angles.
 //!
 //! # Dependencies
 //!

@@ -1,3 +1,7 @@
+#![doc = include_str!("../README.md")]
+//!
+//! # Crate overview
+//!
 //! pislerp-sensors: turns true body rates, specific force and magnetic field into what a MEMS
 //! gyroscope, accelerometer and magnetometer would output.
 //!
@@ -19,19 +23,7 @@
 //! `paper-table1`, `consumer-mems` and `ideal` ([`profiles`]); the `[sensors]` section of a run
 //! config ([`run_config`]). The [`allan`] module holds a reusable overlapping Allan deviation.
 //!
-//! ```
-//! use pislerp_sensors::{SensorModel, TrueSensors};
-//! use glam::DVec3;
-//!
-//! let mut imu = SensorModel::from_builtin("paper-table1", 42, 60.0).unwrap();
-//! let truth = TrueSensors {
-//!     gyr_rad_s: DVec3::ZERO,
-//!     acc_m_s2: DVec3::new(0.0, 0.0, -9.80665),
-//!     mag_nt: DVec3::new(18_000.0, -6_000.0, -12_000.0),
-//! };
-//! let sample = imu.measure(&truth);
-//! assert!((sample.acc_m_s2.z + 9.80665).abs() < 0.2);
-//! ```
+//! Examples: the quick start above.
 //!
 //! Depends on: `glam` (f64 vectors), `rand`/`rand_chacha` (seeded ChaCha8 streams; the normal draws
 //! are this crate's 32-bit ziggurat, [`ziggurat`]), `libm` (machine-independent sin/cos/exp at build time and in the
