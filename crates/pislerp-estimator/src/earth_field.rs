@@ -9,7 +9,7 @@ use pislerp_quat::{Quaternion, Real, Vector3};
 /// declination `D` turns `b` from magnetic to true north: `(b_x cos D, b_x sin D, b_z)`.
 ///
 /// Note: the widely copied C code of Madgwick's filter (MadgwickAHRS.c) computes
-/// `_2bx = sqrt(h_x^2 + h_y^2)` where `2 b_x` is meant, halving the reference (BROAD issue #1);
+/// `_2bx = sqrt(h_x^2 + h_y^2)` where `2 b_x` is meant, halving the reference (BROAD's bug report);
 /// here `b` is computed directly and is a unit vector like the reading.
 #[inline]
 pub fn reference_direction<Q: Quaternion>(q: Q, mag_unit: Q::Vec3, mag_ref: Option<Q::Vec3>) -> Q::Vec3 {

@@ -10,7 +10,7 @@
 //! **The corrected form.** The widely copied C implementation (MadgwickAHRS.c) builds the field
 //! reference as `_2bx = sqrt(hx^2 + hy^2)` and `_2bz = hz`, i.e. `b` itself where `2 b` is meant,
 //! so its magnetometer objective compares the measurement with a half-length reference (BROAD
-//! issue #1, "\[bug\] in Madgwick -> update_marg"). Here the objective is written for a general
+//! bug report "\[bug\] in Madgwick -> update_marg"). Here the objective is written for a general
 //! unit `d`, with `b` computed as a unit vector, so the factor cannot go wrong; a test checks the
 //! Jacobian against finite differences.
 

@@ -1,5 +1,5 @@
 //! Multi-rate correction (`correction_interval_s`): correcting at every sample is bit for bit the
-//! filter before the multi-rate change (its trajectory hashes pinned here), and a correction
+//! every-sample filter (its trajectory hashes pinned here), and a correction
 //! interval keeps the behaviour in seconds.
 
 mod common;
@@ -152,8 +152,8 @@ fn to_f32(s: &Sample<f64>) -> Sample<f32> {
     }
 }
 
-/// The trajectories of the filter before the multi-rate change (commit d607644, the same
-/// parameters without `correction_interval_s`, which did not exist): default-like improved f64,
+/// The trajectories of the every-sample filter (pinned from commit d607644, the same
+/// parameters, corrected at every sample): default-like improved f64,
 /// f32, then the paper's filter f64, f32.
 const PINNED: [u64; 4] =
     [0x2397_ec02_86b9_a4fc, 0x8d3b_9d41_5a08_0dfd, 0xd63d_80d8_b655_0bdf, 0xd65f_6eff_2241_a965];

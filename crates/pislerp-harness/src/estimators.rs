@@ -206,8 +206,8 @@ pub struct MadgwickSpec {
 }
 
 /// Paper per-sample gains used by `preset = "paper"` when `kp`/`ki` are not given: 20 s and 300 s
-/// time constants (the first session's improved defaults; the paper filter scores about the same
-/// with today's 150 s) expressed per sample at 60 Hz, `kp = 1 - exp(-dt/tau)`.
+/// time constants (with 150 s instead of 300 s the paper filter scores about the same)
+/// expressed per sample at 60 Hz, `kp = 1 - exp(-dt/tau)`.
 pub const PAPER_DEFAULT_KP: f64 = 8.329_862e-4;
 /// See [`PAPER_DEFAULT_KP`]: `dt^2 / (tau tau_b)` at 60 Hz.
 pub const PAPER_DEFAULT_KI: f64 = 4.629_630e-8;

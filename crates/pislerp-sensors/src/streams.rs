@@ -34,7 +34,7 @@
 //! A faster portable generator was tried and not taken: the same crate with each stream's words from xoshiro256++ (two words per `u64`, state keyed from the
 //! stream's first ChaCha8 words) gave 77 ns per full sample against 87 ns with ChaCha8 (best-of
 //! timing, `benches/examples/sensors_loop.rs`): 11 % faster, not enough to change the specified,
-//! independent-streams generator the issue names ("its own ChaCha stream") and the determinism rule
+//! independent-streams generator the simulator specifies ("its own ChaCha stream") and the determinism rule
 //! rests on.
 
 use glam::DVec3;

@@ -313,7 +313,7 @@ fn stationary_run_config_sensors_section() {
     assert_eq!(s.profile, "paper-table1");
     let model = s.model(path.parent(), 60.0).unwrap();
     assert_eq!(model.sample_rate_hz(), 60.0);
-    // The flight section holds what the issue asks for.
+    // The flight section holds the stationary plan and its duration.
     let table: toml::Table = toml::from_str(&text).unwrap();
     let f = table["flight"].as_table().unwrap();
     assert_eq!(f["plan"].as_str(), Some("stationary"));
