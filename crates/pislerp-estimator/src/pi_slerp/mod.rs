@@ -65,6 +65,7 @@
 
 mod adaptive_gain;
 mod air_motion;
+mod correction;
 #[cfg(test)]
 mod fast_path_tests;
 mod hard_iron;
@@ -76,21 +77,13 @@ pub use hard_iron::{HardIron, HardIronState};
 pub use params::{Construction, Gains, GyroStep, MagGate, PiSlerpParams, RestDetection};
 
 use params::Coefficients;
-use pislerp_quat::{Quaternion, Real, Vector3, exp, log};
+use pislerp_quat::{Quaternion, Real, Vector3};
 
-use crate::body_to_earth::BodyToEarth;
-use crate::centripetal::corrected_acc;
 use crate::error::ConfigError;
 use crate::estimator::{AttitudeEstimator, Initialisation};
-use crate::init::{acc_ref_ned, initial_attitude, start};
+use crate::init::start;
 use crate::input::{Checked, check, usable};
-use crate::length_limit::limit_length;
 use crate::sample::{Sample, Status};
-use crate::vector_attitude::{field_first, gravity_first_ned, level_correction_ned};
-use adaptive_gain::adapted_gains;
-use air_motion::{air_velocity, airspeed_rate, alpha_step, given_flow};
-use mag_bias::remove_mag_bias;
-use mag_gate::mag_gate_accepts;
 
 /// The filter's state: everything that changes from step to step. Readable and restorable
 /// ([`PiSlerp::state`], [`PiSlerp::set_state`]).
@@ -269,79 +262,6 @@ impl<R: Real> PiSlerp<R> {
         -self.state.bias_correction_rad_s
     }
 
-    fn initialise(&mut self, sample: &Sample<R>, acc: R::Vec3, mag: Option<R::Vec3>) {
-        let (q, reference) = initial_attitude(acc, mag, sample.mag_ref_ned_nt);
-        self.state.attitude = q;
-        self.state.initialised = true;
-        if sample.mag_ref_ned_nt.is_none() {
-            self.state.own_mag_ref_ned = reference;
-        }
-    }
-
-    /// Recomputes the coefficients when the time a correction covers differs from theirs.
-    fn refresh_coefficients(&mut self, dt_s: R) {
-        if dt_s != self.coefficients.dt_s {
-            self.coefficients = Coefficients::new(&self.params, dt_s.to_f64());
-        }
-    }
-
-    /// The accelerometer and gyro readings a correction uses: this sample's, or, after samples
-    /// between corrections, the means of the interval's usable readings (this sample's included;
-    /// the gyro's is what the correction uses of the rates: centripetal term, angle-of-attack
-    /// estimate, bias at rest; the propagation keeps each sample's own). The mean is a box-car
-    /// anti-aliasing filter: a correction that took one accelerometer reading in `n` would alias
-    /// vibration and translation accelerations above its own Nyquist rate into the low-pass
-    /// (measured: `configs/sweeps/pi-slerp-correction-interval.md`, BROAD's vibration and
-    /// translation trials). The (corrected) mean of gravity, a vector fixed in the earth frame,
-    /// is its body-frame value at the interval's middle, `lag = (elapsed - dt)/2` before this
-    /// sample (equally spaced samples): the step turns it to this sample's body frame to first
-    /// order, `v(t + lag) = v(t) - (omega x v) lag` (`omega` the bias-corrected mean rate; the
-    /// rotation vector `omega lag` is returned), leaving `(|omega| lag)^2 / 2` (0.1 % at 1 rad/s
-    /// and a 0.1 s interval). Clears the sums it used.
-    #[inline]
-    fn interval_readings(&mut self, checked: &Checked<R>, elapsed_s: R) -> IntervalReadings<R> {
-        let n = self.state.readings_since_correction;
-        match checked.acc_m_s2 {
-            Some(a) if n > 0 => {
-                let w = R::ONE / R::from_f64(f64::from(n + 1));
-                let acc_m_s2 = (self.state.acc_sum_m_s2 + a) * w;
-                let gyr_rad_s = (self.state.gyr_sum_rad_s + checked.gyr_rad_s) * w;
-                let lag_s = (elapsed_s - checked.dt_s) * R::HALF;
-                self.state.acc_sum_m_s2 = R::Vec3::ZERO;
-                self.state.gyr_sum_rad_s = R::Vec3::ZERO;
-                self.state.readings_since_correction = 0;
-                IntervalReadings {
-                    acc_m_s2: Some(acc_m_s2),
-                    gyr_rad_s,
-                    // A turn above 1 rad (beyond what a first-order turn can follow; with a gyro
-                    // near the float range, one that would overflow) is not made.
-                    lag_rad: Some((gyr_rad_s + self.state.bias_correction_rad_s) * lag_s)
-                        .filter(|l| l.length_squared() <= R::ONE),
-                }
-            }
-            // No readings summed (every-sample correction, before initialisation): the sums are
-            // zero already.
-            acc => IntervalReadings { acc_m_s2: acc, gyr_rad_s: checked.gyr_rad_s, lag_rad: None },
-        }
-    }
-
-    /// The magnetometer reading a correction uses: this sample's, or after samples between
-    /// corrections the mean of the interval's usable readings with this one: one reading in `n`
-    /// would leave the heading `n` times the magnetometer's noise variance per correction
-    /// (measured on BROAD, `configs/sweeps/pi-slerp-correction-rotation.md`). Not yet turned to
-    /// this sample's body frame: the hard-iron fit takes the mean as it is (the turn is for the
-    /// earth-fixed field only, [`turn_field`]). `None` when this sample has no reading (the
-    /// interval's readings are then dropped: the correction corrects tilt only). Clears the sum.
-    #[inline]
-    fn interval_mag(&mut self, mag: Option<R::Vec3>) -> Option<R::Vec3> {
-        let n = core::mem::replace(&mut self.state.mag_readings_since_correction, 0);
-        let sum = core::mem::replace(&mut self.state.mag_sum_nt, R::Vec3::ZERO);
-        match mag {
-            Some(m) if n > 0 => Some((sum + m) * (R::ONE / R::from_f64(f64::from(n + 1)))),
-            m => m,
-        }
-    }
-
     /// A step between corrections (`correction_interval_s`): the gyro propagation with the
     /// integral's correction (eqs. 5, 28), the readings added to the interval's sums, and rest
     /// detection's conditions judged on them. `elapsed_s` is the time since the last correction
@@ -382,45 +302,6 @@ impl<R: Real> PiSlerp<R> {
     }
 }
 
-/// The magnetometer reading `m` with the hard-iron offset removed (unchanged until the fit has
-/// accepted one). The fit starts at the first reading. When it accepts its first offset the
-/// filter's own reference field (if it built one, without a reference in the samples) and the
-/// gate's adopted field were built from uncorrected readings: they are dropped, to be rebuilt from
-/// the next corrected reading (so the heading is kept, not turned to the old reference).
-#[inline]
-fn remove_hard_iron<R: Real>(
-    state: &mut PiSlerpState<R>,
-    m: R::Vec3,
-    dt_s: R,
-    k: &Coefficients<R>,
-    params: &HardIron,
-    sample: &Sample<R>,
-) -> R::Vec3 {
-    let fit = state.hard_iron.get_or_insert_with(|| HardIronState::start(m));
-    let first = fit.offset.is_none();
-    if fit.update(m, dt_s, k.k_hard_iron, params) && first {
-        if sample.mag_ref_ned_nt.is_none() {
-            state.own_mag_ref_ned = None;
-        }
-        state.mag_gate_ref_ned = None;
-        state.mag_rejected_s = R::ZERO;
-    }
-    match fit.offset {
-        Some(c) => m - c,
-        None => m,
-    }
-}
-
-/// The interval's mean magnetometer reading `m` (hard iron removed) turned from the body frame
-/// of the interval's middle to this sample's by the rotation vector `lag_rad`, like the
-/// accelerometer's mean ([`PiSlerp::interval_readings`]): to first order, `m - lag x (m - b)`.
-/// Only the earth-fixed field turns with the body; the magnetometer-bias estimate `b` is
-/// body-fixed, so it is kept out of the turn.
-#[inline]
-fn turn_field<V: Vector3>(m: V, bias: V, lag_rad: V) -> V {
-    m - lag_rad.cross(m - bias)
-}
-
 /// One sample's readings as the step between corrections takes them ([`PiSlerp::propagate`]):
 /// each vector with whether it is usable (finite, non-zero; the vector is not used otherwise), so
 /// that the usual step has no `Option` to build.
@@ -452,67 +333,11 @@ impl<R: Real> SampleReadings<R> {
     }
 }
 
-/// The readings a correction uses ([`PiSlerp::interval_readings`]).
-struct IntervalReadings<R: Real> {
-    /// The accelerometer, m/s^2 (`None`: unusable).
-    acc_m_s2: Option<R::Vec3>,
-    /// The gyro, rad/s.
-    gyr_rad_s: R::Vec3,
-    /// For a mean over the interval: the rotation vector from the interval's middle to this
-    /// sample, rad (`omega lag`), which turns the corrected mean into this sample's body frame.
-    lag_rad: Option<R::Vec3>,
-}
-
-/// Rest detection's conditions on a correction's readings: the interval's mean gyro and
-/// accelerometer (compared squared: the same decisions as `|gyr| <= max` and `||a| - g| <= max`
-/// except within rounding of a bound) and the sample's airspeed ([`flying`]).
-#[inline]
-fn still<R: Real>(gyr: R::Vec3, acc: Option<R::Vec3>, airspeed_m_s: Option<R>, k: &Coefficients<R>) -> bool {
-    let still_gyro = gyr.length_squared() <= k.rest_max_gyro2;
-    let still_acc = acc.is_some_and(|a| {
-        let n2 = a.length_squared();
-        n2 >= k.rest_acc2.0 && n2 <= k.rest_acc2.1
-    });
-    let grounded = match airspeed_m_s.filter(|v| v.is_finite()) {
-        Some(_) => !flying(airspeed_m_s, k),
-        None => k.rest_without_airspeed,
-    };
-    still_gyro && still_acc && grounded
-}
-
-/// `v` with its z component (the earth's vertical: heading) multiplied by `f`.
-#[inline(always)]
-fn scale_z<V: Vector3>(v: V, f: V::Real) -> V {
-    V::new(v.x(), v.y(), v.z() * f)
-}
-
 /// Whether the sample's airspeed says the vehicle flies: above `RestDetection::max_airspeed_m_s`
 /// (no airspeed, or a non-finite one: `false`).
 #[inline(always)]
 fn flying<R: Real>(airspeed_m_s: Option<R>, k: &Coefficients<R>) -> bool {
     airspeed_m_s.is_some_and(|v| v > k.rest_max_airspeed_m_s)
-}
-
-/// Rest detection at a correction: the conditions ([`still`]) on the interval's mean readings
-/// must hold at consecutive corrections for `min_duration_s`.
-#[inline]
-fn update_rest<R: Real>(
-    state: &mut PiSlerpState<R>,
-    gyr: R::Vec3,
-    acc: Option<R::Vec3>,
-    airspeed_m_s: Option<R>,
-    dt_s: R,
-    k: &Coefficients<R>,
-) -> bool {
-    if !k.rest_on {
-        return false;
-    }
-    if still(gyr, acc, airspeed_m_s, k) {
-        state.rest_time_s += dt_s;
-    } else {
-        state.rest_time_s = R::ZERO;
-    }
-    state.rest_time_s >= k.rest_min_duration_s
 }
 
 impl<R: Real> AttitudeEstimator<R> for PiSlerp<R> {
@@ -624,201 +449,5 @@ impl<R: Real> PiSlerp<R> {
             return;
         }
         self.correction_step(sample, checked, elapsed_s);
-    }
-
-    /// The full step of a sample whose correction is due (every sample before initialisation and
-    /// at `correction_interval_s == 0`): propagation and the accelerometer/magnetometer
-    /// correction, with gains for the time since the last correction (`elapsed_s`, this sample's
-    /// interval included). Inlined into `update` (out of line, the call and its argument copies
-    /// cost 60 instructions more on the correction step and 20 on the steps between).
-    #[inline(always)]
-    fn correction_step(&mut self, sample: &Sample<R>, checked: Checked<R>, elapsed_s: R) {
-        self.state.since_correction_s = R::ZERO;
-        // The time the correction's gains cover: since the last correction, but not the time of
-        // an accelerometer outage past the interval (`elapsed_s == dt` at every-sample correction).
-        let gain_dt_s = elapsed_s.min(self.coefficients.correction_interval_s.max(checked.dt_s));
-        let mut status = checked.status;
-        // The interval's mean readings (this sample's at every-sample correction).
-        let readings = self.interval_readings(&checked, elapsed_s);
-        let (acc_reading, gyr) = (readings.acc_m_s2, readings.gyr_rad_s);
-        self.refresh_coefficients(gain_dt_s);
-        let mag_reading = self.interval_mag(checked.mag);
-        let k = &self.coefficients;
-        let mag = match (mag_reading, self.params.hard_iron) {
-            (Some(m), Some(h)) => Some(remove_hard_iron(&mut self.state, m, gain_dt_s, k, &h, sample)),
-            (m, _) => m,
-        };
-
-        let mag = match (mag, readings.lag_rad) {
-            (Some(m), Some(lag)) => Some(turn_field(m, self.state.mag_bias_nt, lag)),
-            (m, _) => m,
-        };
-
-        // Centripetal correction (eqs. 8, 15; improved: with the estimated angle of attack and the
-        // airspeed's rate, `air_motion.rs`) and the accelerometer gate.
-        let airspeed = sample.airspeed_m_s.filter(|v| v.is_finite() && *v > R::ONE);
-        let flow = given_flow(self.params.centripetal, sample.flow_angles);
-        let model = self.params.centripetal;
-        let alpha_sin_cos = self.state.alpha_sin_cos;
-        // The air velocity and the airspeed it comes from (`None`: no correction).
-        let air = airspeed
-            .and_then(|speed| Some((air_velocity::<R::Vec3>(model, speed, flow, alpha_sin_cos)?, speed)));
-        // The air velocity and the acceleration of the airspeed's rate along it.
-        let motion = air.map(|(v, speed)| {
-            let rate_m_s2 = match k.airspeed_rate {
-                Some((k_lp, tau)) => airspeed_rate(&mut self.state.airspeed_lp_m_s, speed, k_lp, tau),
-                None => R::ZERO,
-            };
-            (v, v * (rate_m_s2 / speed))
-        });
-        let acc = acc_reading.map(|a| match motion {
-            Some((v, along_v)) => corrected_acc(a, gyr, v) - along_v,
-            None => a,
-        });
-        // The interval's mean, corrected, is gravity in the body frame of the interval's middle:
-        // turned to this sample's.
-        let acc = match (acc, readings.lag_rad) {
-            (Some(a), Some(lag)) => Some(a - lag.cross(a)),
-            (a, _) => a,
-        };
-        let in_gate = |a: &R::Vec3| {
-            let n2 = a.length_squared();
-            n2 >= k.acc_min2 && n2 <= k.acc_max2
-        };
-
-        if !self.state.initialised {
-            match acc.filter(in_gate) {
-                Some(a) => self.initialise(sample, a, mag),
-                None => {
-                    status.acc_rejected = true;
-                    status.initialising = true;
-                }
-            }
-            self.status = status;
-            return;
-        }
-
-        // Propagation (eq. 5) with the integral's correction (eq. 28).
-        let omega = checked.gyr_rad_s + self.state.bias_correction_rad_s;
-        let q_pred = self.params.gyro_step.apply(self.state.attitude, omega, checked.dt_s);
-        let at_rest = update_rest(&mut self.state, gyr, acc_reading, sample.airspeed_m_s, gain_dt_s, k);
-        status.at_rest = at_rest;
-        // The rest of the step works in the earth frame: the vectors are rotated there once with
-        // the predicted attitude (one matrix for four rotations) and the accelerometer/magnetometer
-        // attitude is found as the earth-frame correction `C = q_am conj(q_pred)`. The rotations
-        // are those of the module docs, applied on the other side: `log(C)` is the earth-frame form
-        // `R e` of the body-frame error `e`, and `q_pred exp(K_p e) = exp(K_p R e) q_pred`.
-        let r = BodyToEarth::<R::Vec3>::new(q_pred);
-        let up = acc_ref_ned::<R::Vec3>();
-
-        let bias_on = self.params.acc_bias_tau_s.is_some();
-        let acc_ned = acc.map(|a| r.rotate_to_earth(if bias_on { a - self.state.acc_bias_m_s2 } else { a }));
-        // Earth-frame low-pass of the corrected accelerometer (improvement). Every usable reading
-        // enters it, and the gate then judges the low-passed vector: a reading far from 1 g
-        // during a fast translation is mostly acceleration that the low-pass averages out, so
-        // dropping it (the paper's gate on the raw reading) would leave long gyro-only stretches.
-        let acc_ned = if self.params.acc_lowpass_tau_s.is_some() {
-            acc_ned.map(|a_ned| {
-                let lp = match self.state.acc_lowpass_ned_m_s2 {
-                    Some(lp) => lp + (a_ned - lp) * k.k_acc_lowpass,
-                    None => a_ned,
-                };
-                self.state.acc_lowpass_ned_m_s2 = Some(lp);
-                lp
-            })
-        } else {
-            acc_ned
-        };
-        let acc_ned = acc_ned.filter(in_gate);
-        status.acc_rejected = acc_ned.is_none();
-        let Some(acc_ned) = acc_ned else {
-            self.state.attitude = q_pred;
-            self.status = status;
-            return;
-        };
-        // Accelerometer-bias estimate (improvement): towards the residual against the gravity
-        // the predicted attitude expects. Frozen at rest, where a bias cannot be told from tilt.
-        let alpha_on = self.params.alpha_estimation_tau_s.is_some() && flow.is_none() && air.is_some();
-        if (bias_on || alpha_on) && !at_rest {
-            let residual = r.rotate_to_body(acc_ned - up * k.gravity_m_s2);
-            if bias_on {
-                self.state.acc_bias_m_s2 =
-                    limit_length(self.state.acc_bias_m_s2 + residual * k.k_acc_bias, R::ONE);
-            }
-            if let (true, Some((_, speed))) = (alpha_on, air) {
-                let w = self.state.gyr_lp_rad_s + (gyr - self.state.gyr_lp_rad_s) * k.k_acc_lowpass;
-                self.state.gyr_lp_rad_s = w;
-                let rough = &mut self.state.gyr_roughness_rad2_s2;
-                *rough += ((gyr - w).length_squared() - *rough) * k.k_acc_lowpass;
-                let calm = R::ONE / (R::ONE + *rough * R::from_f64(1e4));
-                let alpha = (self.state.alpha_rad, self.state.alpha_sin_cos);
-                (self.state.alpha_rad, self.state.alpha_sin_cos) =
-                    alpha_step(alpha, residual, w, speed, k.k_alpha * calm);
-            }
-        }
-
-        // The reference field: the sample's, else our own from the first magnetometer reading.
-        let given_ref = sample.mag_ref_ned_nt.filter(|m| usable(*m));
-        let mag_ref = given_ref.or(self.state.own_mag_ref_ned);
-        // Magnetometer-bias loop (improvement, `mag_bias.rs`): against a given reference only.
-        let mag = match (mag, given_ref, k.k_mag_bias) {
-            (Some(m), Some(g), Some(km)) => Some(remove_mag_bias(&mut self.state, m, g, &r, km, at_rest)),
-            (m, _, _) => m,
-        };
-        let mag_pair = match (mag.map(|m| r.rotate_to_earth(m)), mag_ref) {
-            (Some(m), Some(r)) => Some((m, r)),
-            (Some(h), None) => {
-                let r = R::Vec3::new((h.x() * h.x() + h.y() * h.y()).sqrt(), R::ZERO, h.z());
-                self.state.own_mag_ref_ned = Some(r);
-                Some((h, r))
-            }
-            (None, _) => None,
-        };
-        let mag_pair = mag_pair.filter(|(m, r)| {
-            let ok = mag_gate_accepts(&mut self.state, acc_ned, *m, *r, gain_dt_s, k);
-            status.mag_rejected |= !ok;
-            ok
-        });
-
-        // The accelerometer/magnetometer attitude (eqs. 9-19) as the correction `C`, or the
-        // tilt-only correction.
-        let correction = match mag_pair {
-            Some((m, r)) => match self.params.construction {
-                Construction::FieldFirst => field_first(acc_ned, m, up, r),
-                Construction::GravityFirst => gravity_first_ned(acc_ned, m, r),
-            }
-            .or_else(|| level_correction_ned(acc_ned)),
-            None => level_correction_ned(acc_ned),
-        };
-        let Some(correction) = correction else {
-            self.state.attitude = q_pred;
-            self.status = status;
-            return;
-        };
-
-        // Error (eqs. 24-25), integral (eqs. 26-28), SLERP (eqs. 20-23, 29).
-        let e_ned = log(correction);
-        let (kp, k_bias) = if at_rest {
-            (k.kp_rest, R::ZERO)
-        } else {
-            // Rate- and error-dependent correction (improvements, `adaptive_gain.rs`).
-            adapted_gains(&mut self.state, e_ned, gyr, motion.is_some(), k)
-        };
-        // The heading part (earth z) with its own time constant (`heading_tau_s`). At rest the
-        // heading keeps its flight fraction unless `RestDetection::heading_at_rest`: rest says
-        // nothing of the magnetometer's calibration.
-        let h = match (at_rest, k.rest_heading) {
-            (true, true) => R::ONE,
-            (true, false) if k.kp_rest > R::ZERO => k.kp * k.heading_ratio / k.kp_rest,
-            _ => k.heading_ratio,
-        };
-        let mut c = self.state.bias_correction_rad_s + r.rotate_to_body(scale_z(e_ned, h * h)) * k_bias;
-        if at_rest {
-            c = c + (-gyr - c) * k.k_bias_rest;
-        }
-        self.state.bias_correction_rad_s = limit_length(c, k.max_bias_rad_s);
-        let q = exp(scale_z(e_ned, h) * kp) * q_pred;
-        self.state.attitude = pislerp_quat::try_normalize(q).unwrap_or(q_pred);
-        self.status = status;
     }
 }
