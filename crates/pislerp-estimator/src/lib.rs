@@ -25,6 +25,8 @@
 //! `thiserror` (the config error) and, without `std`, `libm`.
 
 #![cfg_attr(not(feature = "std"), no_std)]
+// No function longer than 80 lines (the threshold is in clippy.toml).
+#![warn(clippy::too_many_lines)]
 
 #[cfg(not(any(feature = "std", feature = "libm")))]
 compile_error!("pislerp-estimator needs either the `std` feature or the `libm` feature");

@@ -47,11 +47,11 @@ pub(super) fn adapted_gains<R: Real>(
     e_ned: R::Vec3,
     gyr_rad_s: R::Vec3,
     motion_corrected: bool,
-    k: &Coefficients<R>,
+    coeffs: &Coefficients<R>,
 ) -> (R, R) {
     let rate2 = gyr_rad_s.length_squared();
-    let persistent = match k.error_gain {
-        Some((inv_ref_rad, k_lp)) if motion_corrected || rate2 < k.error_gain_max_rate2 => {
+    let persistent = match coeffs.error_gain {
+        Some((inv_ref_rad, k_lp)) if motion_corrected || rate2 < coeffs.error_gain_max_rate2 => {
             let lp = state.error_lp_ned_rad + (e_ned - state.error_lp_ned_rad) * k_lp;
             state.error_lp_ned_rad = lp;
             lp.length_squared() * inv_ref_rad * inv_ref_rad
@@ -59,7 +59,7 @@ pub(super) fn adapted_gains<R: Real>(
         _ => R::ZERO,
     };
     // Clamped at `tau / dt`: the sampled loop's stability (`Gains::TimeConstants`).
-    let speed_up = (R::ONE + persistent).min(k.max_speed_up);
-    let kp = k.kp * (speed_up + rate2.sqrt() * k.inv_rate_gain_ref_s);
-    (kp.min(R::ONE), k.k_bias * speed_up * speed_up)
+    let speed_up = (R::ONE + persistent).min(coeffs.max_speed_up);
+    let kp = coeffs.kp * (speed_up + rate2.sqrt() * coeffs.inv_rate_gain_ref_s);
+    (kp.min(R::ONE), coeffs.k_bias * speed_up * speed_up)
 }

@@ -78,23 +78,23 @@ pub(crate) fn airspeed_rate<R: Real>(lp: &mut Option<R>, airspeed_m_s: R, k: R, 
     (airspeed_m_s - *l) / tau_s
 }
 
-/// One gradient step of the angle-of-attack estimate (module docs) from the body-frame residual
-/// `residual_m_s2`, the (low-passed) body rates and the airspeed; `alpha` comes with its
+/// The angle-of-attack estimate after one gradient step (module docs) of fraction `gain` from the
+/// body-frame residual `residual_m_s2`, the (low-passed) body rates and the airspeed; `alpha` comes with its
 /// `(sin, cos)` and leaves with them updated. A step below 0.01 rad (every step but a first
 /// one after a jump) turns the pair by the step's own series `sin d = d - d^3/6`,
 /// `cos d = 1 - d^2/2 + d^4/24` (exact to 1e-16), so no `sin_cos` is paid per sample.
 #[inline]
-pub(crate) fn alpha_step<V: Vector3>(
+pub(crate) fn update_alpha<V: Vector3>(
     (alpha_rad, (sa, ca)): (V::Real, (V::Real, V::Real)),
     residual_m_s2: V,
     gyr_rad_s: V,
     airspeed_m_s: V::Real,
-    k: V::Real,
+    gain: V::Real,
 ) -> (V::Real, (V::Real, V::Real)) {
     let zero = V::Real::ZERO;
     let s = gyr_rad_s.cross(V::new(-sa, zero, ca)) * airspeed_m_s;
     let s0 = airspeed_m_s * V::Real::from_f64(0.05);
-    let step = k * s.dot(residual_m_s2) / (s.length_squared() + s0 * s0);
+    let step = gain * s.dot(residual_m_s2) / (s.length_squared() + s0 * s0);
     let max = V::Real::from_f64(MAX_ALPHA_RAD);
     let a = alpha_rad + step;
     if !a.is_finite() {
@@ -114,7 +114,7 @@ pub(crate) fn alpha_step<V: Vector3>(
 
 #[cfg(test)]
 mod tests {
-    use super::alpha_step;
+    use super::update_alpha;
     use glam::DVec3;
 
     #[test]
@@ -122,7 +122,7 @@ mod tests {
         // Many small steps: the carried (sin, cos) stays that of the angle.
         let mut state = (0.0f64, (0.0f64, 1.0f64));
         for _ in 0..100_000 {
-            state = alpha_step(state, DVec3::new(0.3, 0.0, 0.0), DVec3::new(0.0, 0.2, 0.0), 25.0, 1e-4);
+            state = update_alpha(state, DVec3::new(0.3, 0.0, 0.0), DVec3::new(0.0, 0.2, 0.0), 25.0, 1e-4);
         }
         let (a, (s, c)) = state;
         assert!(a > 0.1, "{a}");
@@ -131,11 +131,16 @@ mod tests {
 
     #[test]
     fn estimate_is_limited_and_ignores_non_finite_steps() {
-        let big =
-            alpha_step((0.0f64, (0.0, 1.0)), DVec3::new(1e9, 0.0, 0.0), DVec3::new(0.0, 0.2, 0.0), 25.0, 0.5);
+        let big = update_alpha(
+            (0.0f64, (0.0, 1.0)),
+            DVec3::new(1e9, 0.0, 0.0),
+            DVec3::new(0.0, 0.2, 0.0),
+            25.0,
+            0.5,
+        );
         assert!((big.0 - 20f64.to_radians()).abs() < 1e-12);
         assert!((big.1.0 - big.0.sin()).abs() < 1e-15);
-        let nan = alpha_step((0.1f64, (0.1f64.sin(), 0.1f64.cos())), DVec3::NAN, DVec3::Y, 25.0, 0.5);
+        let nan = update_alpha((0.1f64, (0.1f64.sin(), 0.1f64.cos())), DVec3::NAN, DVec3::Y, 25.0, 0.5);
         assert_eq!(nan.0, 0.1);
     }
 }

@@ -22,7 +22,7 @@
 use pislerp_quat::{Real, Vector3, exp, log};
 
 use super::adaptive_gain::adapted_gains;
-use super::air_motion::{air_velocity, airspeed_rate, alpha_step, given_flow};
+use super::air_motion::{air_velocity, airspeed_rate, given_flow, update_alpha};
 use super::mag_bias::remove_mag_bias;
 use super::mag_gate::mag_gate_accepts;
 use super::{Coefficients, Construction, HardIron, HardIronState, PiSlerp, PiSlerpState, flying};
@@ -42,7 +42,7 @@ impl<R: Real> PiSlerp<R> {
     /// of line, the call and its argument copies cost 60 instructions more on the correction step
     /// and 20 on the steps between).
     #[inline(always)]
-    pub(super) fn correction_step(&mut self, sample: &Sample<R>, checked: Checked<R>, elapsed_s: R) {
+    pub(super) fn correct(&mut self, sample: &Sample<R>, checked: Checked<R>, elapsed_s: R) {
         self.state.since_correction_s = R::ZERO;
         // The time the correction's gains cover: since the last correction, but not the time of
         // an accelerometer outage past the interval (`elapsed_s == dt` at every-sample correction).
@@ -254,7 +254,7 @@ impl<R: Real> PiSlerp<R> {
             let calm = R::ONE / (R::ONE + *rough * R::from_f64(1e4));
             let alpha = (self.state.alpha_rad, self.state.alpha_sin_cos);
             (self.state.alpha_rad, self.state.alpha_sin_cos) =
-                alpha_step(alpha, residual, w, m.airspeed_m_s, coeffs.k_alpha * calm);
+                update_alpha(alpha, residual, w, m.airspeed_m_s, coeffs.k_alpha * calm);
         }
     }
 
@@ -467,13 +467,13 @@ fn remove_hard_iron<R: Real>(
     state: &mut PiSlerpState<R>,
     m: R::Vec3,
     dt_s: R,
-    k: &Coefficients<R>,
+    coeffs: &Coefficients<R>,
     params: &HardIron,
     sample: &Sample<R>,
 ) -> R::Vec3 {
     let fit = state.hard_iron.get_or_insert_with(|| HardIronState::start(m));
     let first = fit.offset.is_none();
-    if fit.update(m, dt_s, k.k_hard_iron, params) && first {
+    if fit.update(m, dt_s, coeffs.k_hard_iron, params) && first {
         if sample.mag_ref_ned_nt.is_none() {
             state.own_mag_ref_ned = None;
         }
@@ -511,15 +511,20 @@ struct IntervalReadings<R: Real> {
 /// accelerometer (compared squared: the same decisions as `|gyr| <= max` and `||a| - g| <= max`
 /// except within rounding of a bound) and the sample's airspeed ([`flying`]).
 #[inline]
-fn still<R: Real>(gyr: R::Vec3, acc: Option<R::Vec3>, airspeed_m_s: Option<R>, k: &Coefficients<R>) -> bool {
-    let still_gyro = gyr.length_squared() <= k.rest_max_gyro2;
+fn still<R: Real>(
+    gyr: R::Vec3,
+    acc: Option<R::Vec3>,
+    airspeed_m_s: Option<R>,
+    coeffs: &Coefficients<R>,
+) -> bool {
+    let still_gyro = gyr.length_squared() <= coeffs.rest_max_gyro2;
     let still_acc = acc.is_some_and(|a| {
         let n2 = a.length_squared();
-        n2 >= k.rest_acc2.0 && n2 <= k.rest_acc2.1
+        n2 >= coeffs.rest_acc2.0 && n2 <= coeffs.rest_acc2.1
     });
     let grounded = match airspeed_m_s.filter(|v| v.is_finite()) {
-        Some(_) => !flying(airspeed_m_s, k),
-        None => k.rest_without_airspeed,
+        Some(_) => !flying(airspeed_m_s, coeffs),
+        None => coeffs.rest_without_airspeed,
     };
     still_gyro && still_acc && grounded
 }
@@ -539,15 +544,15 @@ fn update_rest<R: Real>(
     acc: Option<R::Vec3>,
     airspeed_m_s: Option<R>,
     dt_s: R,
-    k: &Coefficients<R>,
+    coeffs: &Coefficients<R>,
 ) -> bool {
-    if !k.rest_on {
+    if !coeffs.rest_on {
         return false;
     }
-    if still(gyr, acc, airspeed_m_s, k) {
+    if still(gyr, acc, airspeed_m_s, coeffs) {
         state.rest_time_s += dt_s;
     } else {
         state.rest_time_s = R::ZERO;
     }
-    state.rest_time_s >= k.rest_min_duration_s
+    state.rest_time_s >= coeffs.rest_min_duration_s
 }

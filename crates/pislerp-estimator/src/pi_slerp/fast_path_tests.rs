@@ -1,5 +1,5 @@
-//! The usual step between corrections ([`PiSlerp::step_between_corrections`]) against the general
-//! path ([`PiSlerp::checked_step`]): on every kind of sample, the same state and status, bit for bit.
+//! The usual step between corrections ([`PiSlerp::propagate_from_sample`]) against the general
+//! path ([`PiSlerp::checked_update`]): on every kind of sample, the same state and status, bit for bit.
 
 use glam::DVec3;
 
@@ -62,7 +62,7 @@ macro_rules! fast_path_equals_checked_path {
                 let mut skipped = 0;
                 for (i, s) in samples().iter().map($convert).enumerate() {
                     fast.update(&s);
-                    checked.checked_step(&s);
+                    checked.checked_update(&s);
                     assert_eq!(fast.state(), checked.state(), "state, sample {i}, interval {interval_s}");
                     assert_eq!(fast.status(), checked.status(), "status, sample {i}, interval {interval_s}");
                     skipped += usize::from(fast.status().correction_skipped);

@@ -19,18 +19,18 @@ pub(super) fn mag_gate_accepts<R: Real>(
     mag_ned: R::Vec3,
     mag_ref: R::Vec3,
     dt_s: R,
-    k: &Coefficients<R>,
+    coeffs: &Coefficients<R>,
 ) -> bool {
-    if !k.mag_gate_on {
+    if !coeffs.mag_gate_on {
         return true;
     }
     let gate_ref = state.mag_gate_ref_ned.unwrap_or(mag_ref);
-    if mag_passes_gate(acc_ned, mag_ned, gate_ref, k) {
+    if mag_passes_gate(acc_ned, mag_ned, gate_ref, coeffs) {
         state.mag_rejected_s = R::ZERO;
         return true;
     }
     state.mag_rejected_s += dt_s;
-    if state.mag_rejected_s > k.mag_max_rejection_s {
+    if state.mag_rejected_s > coeffs.mag_max_rejection_s {
         state.mag_gate_ref_ned = Some(mag_ned);
         state.mag_rejected_s = R::ZERO;
         return true;
@@ -40,14 +40,14 @@ pub(super) fn mag_gate_accepts<R: Real>(
 
 /// `true` when the magnetometer agrees with `mag_ref` in norm and dip.
 #[inline]
-fn mag_passes_gate<R: Real>(acc: R::Vec3, mag: R::Vec3, mag_ref: R::Vec3, k: &Coefficients<R>) -> bool {
+fn mag_passes_gate<R: Real>(acc: R::Vec3, mag: R::Vec3, mag_ref: R::Vec3, coeffs: &Coefficients<R>) -> bool {
     let (lm2, lr2) = (mag.length_squared(), mag_ref.length_squared());
     // |lm/lr - 1| <= max, squared: (1 - max)^2 lr^2 <= lm^2 <= (1 + max)^2 lr^2.
-    let norm_ok = lm2 >= k.mag_norm_ratio2.0 * lr2 && lm2 <= k.mag_norm_ratio2.1 * lr2;
+    let norm_ok = lm2 >= coeffs.mag_norm_ratio2.0 * lr2 && lm2 <= coeffs.mag_norm_ratio2.1 * lr2;
     let up = acc_ref_ned::<R::Vec3>();
     let cos_dip_meas = (acc.dot(mag) / (acc.length_squared() * lm2).sqrt()).max(-R::ONE).min(R::ONE);
     let cos_dip_ref = (up.dot(mag_ref) / lr2.sqrt()).max(-R::ONE).min(R::ONE);
-    norm_ok && dip_within(cos_dip_meas, cos_dip_ref, k.cos_max_dip_error)
+    norm_ok && dip_within(cos_dip_meas, cos_dip_ref, coeffs.cos_max_dip_error)
 }
 
 /// `|acos(cos_a) - acos(cos_b)| <= max` for cosines in [-1, 1], given `cos_max = cos(max)` with

@@ -42,7 +42,7 @@
 //! correction is due corrects with the interval's mean readings (turned to its own body frame)
 //! and with every gain computed for the elapsed time, so the filter's time constants keep their
 //! meaning in seconds. Those samples report `Status::correction_skipped`. The usual step between
-//! corrections takes a short path straight from the sample (`step_between_corrections`, bit for
+//! corrections takes a short path straight from the sample (`propagate_from_sample`, bit for
 //! bit the checked path); it costs about an eighth of a correction step (benches/README.md).
 //! Why the rotation trigger: the mean of the accelerometer stands for gravity at the interval's
 //! middle only to first order in the interval's rotation, so a fixed long interval loses
@@ -274,7 +274,7 @@ impl<R: Real> PiSlerp<R> {
             readings;
         // (Stored first, `at_rest` set below: fewer values live across the step.)
         self.status = Status { correction_skipped: true, ..status };
-        let k = &self.coefficients;
+        let coeffs = &self.coefficients;
         let omega = gyr_rad_s + self.state.bias_correction_rad_s;
         let q = self.state.attitude;
         self.state.attitude = if overdue {
@@ -297,8 +297,9 @@ impl<R: Real> PiSlerp<R> {
         }
         // Rest is judged at corrections; between them the last judgement stands, unless this
         // sample's airspeed says the vehicle flies.
-        self.status.at_rest =
-            k.rest_on && self.state.rest_time_s >= k.rest_min_duration_s && !flying(airspeed_m_s, k);
+        self.status.at_rest = coeffs.rest_on
+            && self.state.rest_time_s >= coeffs.rest_min_duration_s
+            && !flying(airspeed_m_s, coeffs);
     }
 }
 
@@ -336,14 +337,14 @@ impl<R: Real> SampleReadings<R> {
 /// Whether the sample's airspeed says the vehicle flies: above `RestDetection::max_airspeed_m_s`
 /// (no airspeed, or a non-finite one: `false`).
 #[inline(always)]
-fn flying<R: Real>(airspeed_m_s: Option<R>, k: &Coefficients<R>) -> bool {
-    airspeed_m_s.is_some_and(|v| v > k.rest_max_airspeed_m_s)
+fn flying<R: Real>(airspeed_m_s: Option<R>, coeffs: &Coefficients<R>) -> bool {
+    airspeed_m_s.is_some_and(|v| v > coeffs.rest_max_airspeed_m_s)
 }
 
 impl<R: Real> AttitudeEstimator<R> for PiSlerp<R> {
     fn update(&mut self, sample: &Sample<R>) {
-        if !self.step_between_corrections(sample) {
-            self.checked_step(sample);
+        if !self.propagate_from_sample(sample) {
+            self.checked_update(sample);
         }
     }
 
@@ -365,8 +366,8 @@ impl<R: Real> PiSlerp<R> {
     /// The usual step between two corrections, taken straight from the sample: when the filter is
     /// initialised, `dt_s` is positive and within `max_dt_s`, the correction not yet due (neither
     /// by time nor by rotation) and the step's rotation within the series range of the gyro step
-    /// (which a non-finite gyro is not: `GyroStep::series_step` is `false` for it, so no separate
-    /// finiteness test is needed), it does what [`checked_step`](Self::checked_step) would do for
+    /// (which a non-finite gyro is not: `GyroStep::within_series_range` is `false` for it, so no separate
+    /// finiteness test is needed), it does what [`checked_update`](Self::checked_update) would do for
     /// that sample ([`check`], then [`propagate`](Self::propagate)), bit for bit, and returns
     /// `true`; otherwise it returns `false` having changed nothing. Most steps take this path (16 in
     /// 17 on the bench's 60 Hz flight), so it skips what the general path spends on building the
@@ -374,18 +375,18 @@ impl<R: Real> PiSlerp<R> {
     /// step of a large rotation (measured with benches/step_instructions.sh and
     /// tools/callgrind_paths.py: benches/README.md).
     #[inline(always)]
-    fn step_between_corrections(&mut self, s: &Sample<R>) -> bool {
-        let k = &self.coefficients;
+    fn propagate_from_sample(&mut self, s: &Sample<R>) -> bool {
+        let coeffs = &self.coefficients;
         let (dt_s, g) = (s.dt_s, s.gyr_rad_s);
         let elapsed_s = self.state.since_correction_s + dt_s;
         // A NaN `dt_s` fails the comparisons. At `correction_interval_s == 0` the time test always
         // fails.
         if !(dt_s > R::ZERO
-            && dt_s <= k.max_dt_s
+            && dt_s <= coeffs.max_dt_s
             && self.state.initialised
-            && elapsed_s + dt_s * R::HALF < k.correction_interval_s
+            && elapsed_s + dt_s * R::HALF < coeffs.correction_interval_s
             && !self.rotation_due(g, dt_s)
-            && GyroStep::series_step((g + self.state.bias_correction_rad_s) * dt_s))
+            && GyroStep::within_series_range((g + self.state.bias_correction_rad_s) * dt_s))
         {
             return false;
         }
@@ -419,11 +420,11 @@ impl<R: Real> PiSlerp<R> {
             >= self.coefficients.correction_max_rotation2
     }
 
-    /// Every step but the usual one between corrections ([`step_between_corrections`]
-    /// (Self::step_between_corrections)): the input checks, then the step between corrections or
+    /// Every step but the usual one between corrections ([`propagate_from_sample`]
+    /// (Self::propagate_from_sample)): the input checks, then the step between corrections or
     /// the correction. Out of line, so that the usual step's code stays small.
     #[inline(never)]
-    fn checked_step(&mut self, sample: &Sample<R>) {
+    fn checked_update(&mut self, sample: &Sample<R>) {
         let checked = match check(sample, self.coefficients.max_dt_s) {
             Ok(c) => c,
             Err(mut status) => {
@@ -435,10 +436,10 @@ impl<R: Real> PiSlerp<R> {
         // Multi-rate correction (`correction_interval_s`): is this sample's correction due (the
         // interval elapsed, within half a sample, and the accelerometer usable)?
         let elapsed_s = self.state.since_correction_s + checked.dt_s;
-        let k = &self.coefficients;
-        let time_due = elapsed_s + checked.dt_s * R::HALF >= k.correction_interval_s
+        let coeffs = &self.coefficients;
+        let time_due = elapsed_s + checked.dt_s * R::HALF >= coeffs.correction_interval_s
             || self.rotation_due(checked.gyr_rad_s, checked.dt_s);
-        let due = k.correct_every_sample || (time_due && checked.acc_m_s2.is_some());
+        let due = coeffs.correct_every_sample || (time_due && checked.acc_m_s2.is_some());
         if self.state.initialised && !due {
             self.propagate(
                 SampleReadings::of(&checked, sample.airspeed_m_s),
@@ -448,6 +449,6 @@ impl<R: Real> PiSlerp<R> {
             );
             return;
         }
-        self.correction_step(sample, checked, elapsed_s);
+        self.correct(sample, checked, elapsed_s);
     }
 }

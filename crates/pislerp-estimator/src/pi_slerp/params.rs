@@ -109,7 +109,7 @@ impl GyroStep {
     ) -> Q {
         let theta = omega_rad_s * dt_s;
         // `false` for an infinite or NaN rotation: those take the checked step.
-        if Self::series_step(theta) {
+        if Self::within_series_range(theta) {
             match self {
                 Self::Exact => q * exp(theta),
                 Self::SmallRotations => q * small_rotations(theta),
@@ -123,7 +123,7 @@ impl GyroStep {
     /// vector `theta_rad` (`omega dt`) shorter than [`Real::SERIES_MAX_ANGLE`] (`false` for an
     /// infinite or NaN one).
     #[inline(always)]
-    pub(crate) fn series_step<V: Vector3>(theta_rad: V) -> bool {
+    pub(crate) fn within_series_range<V: Vector3>(theta_rad: V) -> bool {
         let limit = V::Real::SERIES_MAX_ANGLE;
         theta_rad.length_squared() < limit * limit
     }
@@ -489,33 +489,7 @@ impl PiSlerpParams {
 
     /// Checks every parameter; `Err` names the first invalid one.
     pub fn validate(&self) -> Result<(), ConfigError> {
-        match self.gains {
-            Gains::PerSample { kp, ki } => {
-                in_range("kp", kp, 0.0, 1.0, "a SLERP fraction in [0, 1]")?;
-                in_range("ki", ki, 0.0, 0.999, "an integral gain in [0, 1)")?;
-                // The loop's stability condition (see `stability` below) per sample: `ki` is
-                // `dt^2 / (tau tau_b)` and `kp` about `dt / tau`, so `tau_b >= tau` is
-                // `ki <= kp^2`.
-                if ki > kp * kp * (1.0 + 1e-9) {
-                    return Err(ConfigError {
-                        name: "ki",
-                        expected: "ki <= kp^2 (kp and ki together: an integral faster than the proportional loop it sits in makes the loop ring and run away)",
-                        got: ki,
-                    });
-                }
-            }
-            Gains::TimeConstants { tau_s, bias_tau_s } => {
-                positive("tau_s", tau_s)?;
-                // Stability: `bias_tau_s >= tau_s` (NaN fails too; infinity: no integral).
-                if !(bias_tau_s >= tau_s) {
-                    return Err(ConfigError {
-                        name: "bias_tau_s",
-                        expected: "bias_tau_s >= tau_s (tau_s and bias_tau_s together: an integral faster than the proportional loop it sits in makes the loop ring and run away; inf: no bias)",
-                        got: bias_tau_s,
-                    });
-                }
-            }
-        }
+        self.gains.validate()?;
         positive("acc_gate_min_g", self.acc_gate_min_g)?;
         positive("acc_gate_max_g", self.acc_gate_max_g)?;
         if self.acc_gate_max_g < self.acc_gate_min_g {
@@ -526,30 +500,10 @@ impl PiSlerpParams {
             });
         }
         if let Some(g) = self.mag_gate {
-            positive("mag_gate.max_norm_error", g.max_norm_error)?;
-            positive("mag_gate.max_dip_error_deg", g.max_dip_error_deg)?;
-            if !(g.max_rejection_s > 0.0) {
-                return Err(ConfigError {
-                    name: "mag_gate.max_rejection_s",
-                    expected: "a value > 0 (inf: never)",
-                    got: g.max_rejection_s,
-                });
-            }
+            g.validate()?;
         }
         if let Some(r) = self.rest {
-            positive("rest.max_gyro_deg_s", r.max_gyro_deg_s)?;
-            positive("rest.max_acc_error_m_s2", r.max_acc_error_m_s2)?;
-            non_negative("rest.min_duration_s", r.min_duration_s)?;
-            positive("rest.tau_s", r.tau_s)?;
-            positive("rest.bias_tau_s", r.bias_tau_s)?;
-            // Infinity is allowed: any airspeed (rest from the gyro and accelerometer alone).
-            if !(r.max_airspeed_m_s >= 0.0) {
-                return Err(ConfigError {
-                    name: "rest.max_airspeed_m_s",
-                    expected: "a value >= 0 (inf: any airspeed)",
-                    got: r.max_airspeed_m_s,
-                });
-            }
+            r.validate()?;
         }
         if let Some(t) = self.alpha_estimation_tau_s {
             positive("alpha_estimation_tau_s", t)?;
@@ -604,6 +558,76 @@ impl PiSlerpParams {
                 name: "correction_max_rotation_deg",
                 expected: "a value > 0 (inf: no rotation trigger)",
                 got: self.correction_max_rotation_deg,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl Gains {
+    /// Checks the gains and their stability condition; `Err` names the parameter.
+    fn validate(&self) -> Result<(), ConfigError> {
+        match *self {
+            Gains::PerSample { kp, ki } => {
+                in_range("kp", kp, 0.0, 1.0, "a SLERP fraction in [0, 1]")?;
+                in_range("ki", ki, 0.0, 0.999, "an integral gain in [0, 1)")?;
+                // The loop's stability condition (see `stability` below) per sample: `ki` is
+                // `dt^2 / (tau tau_b)` and `kp` about `dt / tau`, so `tau_b >= tau` is
+                // `ki <= kp^2`.
+                if ki > kp * kp * (1.0 + 1e-9) {
+                    return Err(ConfigError {
+                        name: "ki",
+                        expected: "ki <= kp^2 (kp and ki together: an integral faster than the proportional loop it sits in makes the loop ring and run away)",
+                        got: ki,
+                    });
+                }
+            }
+            Gains::TimeConstants { tau_s, bias_tau_s } => {
+                positive("tau_s", tau_s)?;
+                // Stability: `bias_tau_s >= tau_s` (NaN fails too; infinity: no integral).
+                if !(bias_tau_s >= tau_s) {
+                    return Err(ConfigError {
+                        name: "bias_tau_s",
+                        expected: "bias_tau_s >= tau_s (tau_s and bias_tau_s together: an integral faster than the proportional loop it sits in makes the loop ring and run away; inf: no bias)",
+                        got: bias_tau_s,
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl MagGate {
+    /// Checks the gate's bounds; `Err` names the parameter.
+    fn validate(&self) -> Result<(), ConfigError> {
+        positive("mag_gate.max_norm_error", self.max_norm_error)?;
+        positive("mag_gate.max_dip_error_deg", self.max_dip_error_deg)?;
+        if !(self.max_rejection_s > 0.0) {
+            return Err(ConfigError {
+                name: "mag_gate.max_rejection_s",
+                expected: "a value > 0 (inf: never)",
+                got: self.max_rejection_s,
+            });
+        }
+        Ok(())
+    }
+}
+
+impl RestDetection {
+    /// Checks the rest conditions and gains; `Err` names the parameter.
+    fn validate(&self) -> Result<(), ConfigError> {
+        positive("rest.max_gyro_deg_s", self.max_gyro_deg_s)?;
+        positive("rest.max_acc_error_m_s2", self.max_acc_error_m_s2)?;
+        non_negative("rest.min_duration_s", self.min_duration_s)?;
+        positive("rest.tau_s", self.tau_s)?;
+        positive("rest.bias_tau_s", self.bias_tau_s)?;
+        // Infinity is allowed: any airspeed (rest from the gyro and accelerometer alone).
+        if !(self.max_airspeed_m_s >= 0.0) {
+            return Err(ConfigError {
+                name: "rest.max_airspeed_m_s",
+                expected: "a value >= 0 (inf: any airspeed)",
+                got: self.max_airspeed_m_s,
             });
         }
         Ok(())
