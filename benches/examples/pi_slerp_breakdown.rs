@@ -15,8 +15,9 @@ use std::process::ExitCode;
 
 use glam::{Quat, Vec3};
 use pislerp_benches::flight::{Flight, FlightSettings, periodic_flight};
-use pislerp_estimator::vector_attitude::{gravity_first, twist_about};
-use pislerp_estimator::{AttitudeEstimator, Initialisation, PiSlerp, PiSlerpParams, Sample};
+use pislerp_estimator::{
+    AttitudeEstimator, Initialisation, PiSlerp, PiSlerpParams, Sample, gravity_first, twist_about,
+};
 use pislerp_quat::{exp, gyro_step_exact, gyro_step_small_rotations, log, rotation_between, try_normalize};
 
 /// The flight's noise seed (the same as the criterion bench's).

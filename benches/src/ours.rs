@@ -1,8 +1,9 @@
 //! Every estimator of `pislerp-estimator`, built with its default parameters from one start, by
 //! the names of the command line: what the soak and the long fuzz run through.
 
-use pislerp_estimator::pi_slerp::PiSlerpParams;
-use pislerp_estimator::{AttitudeEstimator, GyroOnly, Initialisation, Madgwick, Mahony, PiSlerp};
+use pislerp_estimator::{
+    AttitudeEstimator, GyroOnly, Initialisation, Madgwick, Mahony, PiSlerp, PiSlerpParams,
+};
 use pislerp_quat::Real;
 
 /// `gyro-only`, `pi-slerp`, `pi-slerp-paper` (`PiSlerpParams::paper(0.02, 1e-4)`), `mahony` and

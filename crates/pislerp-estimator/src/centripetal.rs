@@ -7,7 +7,11 @@
 
 use pislerp_quat::Vector3;
 
-/// Which air-relative velocity the correction uses.
+/// Which air-relative velocity the centripetal correction of the accelerometer (the paper's
+/// eqs. 8 and 15) uses: in a coordinated turn the accelerometer reads gravity plus the centripetal
+/// acceleration; with the air-relative velocity `v` fixed in the body (steady flight) the gravity
+/// the accelerometer sees is `a' = a - omega x v` (with `PiSlerpParams::airspeed_rate_tau_s`, also
+/// less the acceleration of the airspeed's rate along `v`). Wind changes are not modelled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CentripetalModel {
     /// No correction: the accelerometer is taken for gravity.

@@ -12,7 +12,11 @@ use pislerp_quat::{Quaternion, Real, Vector3};
 /// `_2bx = sqrt(h_x^2 + h_y^2)` where `2 b_x` is meant, halving the reference (BROAD issue #1);
 /// here `b` is computed directly and is a unit vector like the reading.
 #[inline]
-pub fn reference_direction<Q: Quaternion>(q: Q, mag_unit: Q::Vec3, mag_ref: Option<Q::Vec3>) -> Q::Vec3 {
+pub(crate) fn reference_direction<Q: Quaternion>(
+    q: Q,
+    mag_unit: Q::Vec3,
+    mag_ref: Option<Q::Vec3>,
+) -> Q::Vec3 {
     let h = q * mag_unit;
     let bx = (h.x() * h.x() + h.y() * h.y()).sqrt();
     match mag_ref {
@@ -30,6 +34,6 @@ pub fn reference_direction<Q: Quaternion>(q: Q, mag_unit: Q::Vec3, mag_ref: Opti
 
 /// `v / |v|` for a vector already checked usable.
 #[inline]
-pub fn unit<V: Vector3>(v: V) -> V {
+pub(crate) fn unit<V: Vector3>(v: V) -> V {
     v * (V::Real::ONE / v.length())
 }

@@ -6,7 +6,7 @@
 //!   coordinated turn, and a PI law on the angle between the two that sets the SLERP fraction
 //!   merging them. [`PiSlerpParams::paper`] is the paper's filter; [`PiSlerpParams::default`] adds
 //!   the improvements (gravity-first construction, time-constant gains, magnetometer gate,
-//!   flow-angle-aware centripetal model, rest detection), each a switch. See [`pi_slerp`] for the
+//!   flow-angle-aware centripetal model, rest detection), each a switch. See [`PiSlerp`] for the
 //!   equations and how the garbled eqs. 28-29 are read.
 //! - [`GyroOnly`] (`gyro-only`): gyro integration, the paper's comparison curve.
 //! - [`Mahony`] (`mahony`) and [`Madgwick`] (`madgwick`, the corrected form): the baselines.
@@ -32,20 +32,20 @@
 compile_error!("pislerp-estimator needs either the `std` feature or the `libm` feature");
 
 mod body_to_earth;
-pub mod centripetal;
-pub mod earth_field;
+mod centripetal;
+mod earth_field;
 mod error;
 mod estimator;
-pub mod gyro_only;
+mod gyro_only;
 mod init;
 mod input;
 mod length_limit;
-pub mod madgwick;
-pub mod mahony;
+mod madgwick;
+mod mahony;
 mod math;
-pub mod pi_slerp;
+mod pi_slerp;
 mod sample;
-pub mod vector_attitude;
+mod vector_attitude;
 
 pub use centripetal::CentripetalModel;
 pub use error::ConfigError;
@@ -55,8 +55,13 @@ pub use init::START_NORM_TOLERANCE;
 pub use input::{MAX_GYRO_RAD_S, STANDARD_GRAVITY_M_S2};
 pub use madgwick::{Madgwick, MadgwickParams};
 pub use mahony::{Mahony, MahonyParams};
-pub use pi_slerp::{PiSlerp, PiSlerpParams, PiSlerpState};
+pub use pi_slerp::{
+    Construction, Gains, GyroStep, HardIron, MagGate, PiSlerp, PiSlerpParams, PiSlerpState, RestDetection,
+};
 pub use sample::{FlowAngles, Sample, Status};
+pub use vector_attitude::{
+    field_first, gravity_first, gravity_first_ned, level_correction_ned, level_from_acc, twist_about,
+};
 
 /// The estimator names of the command line and of `summary.json` (CONVENTIONS.md).
 pub const ESTIMATOR_NAMES: [&str; 4] = ["gyro-only", "pi-slerp", "mahony", "madgwick"];

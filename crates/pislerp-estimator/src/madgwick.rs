@@ -1,18 +1,4 @@
-//! `madgwick`: Madgwick's gradient-descent orientation filter (Madgwick, Harrison and Vaidyanathan,
-//! 2011; internal report 2010), 9-axis with a 6-axis fallback, in its corrected form.
-//!
-//! Each step: `q_dot = q (0, omega)/2 - beta grad/|grad|`, `q <- normalise(q + q_dot dt)`, where
-//! `grad = J_g^T f_g + J_b^T f_b` is the gradient of the objective functions (report eqs. 25-26,
-//! general form `f(q, d, s) = q* d q - s` for an earth reference `d` and a body measurement `s`):
-//! gravity `d_g = (0, 0, -1)` (the "up" specific force in NED) against the unit accelerometer,
-//! and the field `d_b` of [`reference_direction`] against the unit magnetometer.
-//!
-//! **The corrected form.** The widely copied C implementation (MadgwickAHRS.c) builds the field
-//! reference as `_2bx = sqrt(hx^2 + hy^2)` and `_2bz = hz`, i.e. `b` itself where `2 b` is meant,
-//! so its magnetometer objective compares the measurement with a half-length reference (BROAD
-//! issue #1, "\[bug\] in Madgwick -> update_marg"). Here the objective is written for a general
-//! unit `d`, with `b` computed as a unit vector, so the factor cannot go wrong; a test checks the
-//! Jacobian against finite differences.
+//! The gradient-descent baseline [`Madgwick`] (its docs give the step) and its parameters.
 
 use pislerp_quat::{Quaternion, Real, Vector3};
 
@@ -42,7 +28,23 @@ impl Default for MadgwickParams {
     }
 }
 
-/// Madgwick's filter; see the [module docs](self).
+/// Madgwick's filter (`madgwick`).
+///
+/// `madgwick`: Madgwick's gradient-descent orientation filter (Madgwick, Harrison and Vaidyanathan,
+/// 2011; internal report 2010), 9-axis with a 6-axis fallback, in its corrected form.
+///
+/// Each step: `q_dot = q (0, omega)/2 - beta grad/|grad|`, `q <- normalise(q + q_dot dt)`, where
+/// `grad = J_g^T f_g + J_b^T f_b` is the gradient of the objective functions (report eqs. 25-26,
+/// general form `f(q, d, s) = q* d q - s` for an earth reference `d` and a body measurement `s`):
+/// gravity `d_g = (0, 0, -1)` (the "up" specific force in NED) against the unit accelerometer,
+/// and the field `d_b` of `reference_direction` against the unit magnetometer.
+///
+/// **The corrected form.** The widely copied C implementation (MadgwickAHRS.c) builds the field
+/// reference as `_2bx = sqrt(hx^2 + hy^2)` and `_2bz = hz`, i.e. `b` itself where `2 b` is meant,
+/// so its magnetometer objective compares the measurement with a half-length reference (BROAD
+/// issue #1, "\[bug\] in Madgwick -> update_marg"). Here the objective is written for a general
+/// unit `d`, with `b` computed as a unit vector, so the factor cannot go wrong; a test checks the
+/// Jacobian against finite differences.
 #[derive(Debug, Clone)]
 pub struct Madgwick<R: Real> {
     params: MadgwickParams,

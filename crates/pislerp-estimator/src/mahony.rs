@@ -1,12 +1,4 @@
-//! `mahony`: the nonlinear complementary filter of Mahony, Hamel and Pflimlin (2008), in the
-//! explicit form of Euston et al. (2008) that the paper cites, 9-axis with a 6-axis fallback.
-//!
-//! Each step the measured directions are compared with those the estimate predicts, in the body
-//! frame: `e = a_hat x v_hat + m_hat x w_hat`, with `v_hat = q* (0, 0, -1) q` the predicted
-//! "up" specific force and `w_hat = q* b q` the predicted field direction (`b` from
-//! [`reference_direction`]). The gyro is corrected by a PI law, `omega' = omega + k_p e + c`,
-//! `c' = k_i e`, and integrated exactly. The accelerometer is taken for gravity: no centripetal
-//! correction, no gate (the published algorithm); only unusable vectors are skipped.
+//! The complementary-filter baseline [`Mahony`] (its docs give the step) and its parameters.
 
 use pislerp_quat::{Quaternion, Real, Vector3, gyro_step_exact};
 
@@ -39,7 +31,17 @@ impl Default for MahonyParams {
     }
 }
 
-/// Mahony's complementary filter; see the [module docs](self).
+/// Mahony's complementary filter (`mahony`).
+///
+/// `mahony`: the nonlinear complementary filter of Mahony, Hamel and Pflimlin (2008), in the
+/// explicit form of Euston et al. (2008) that the paper cites, 9-axis with a 6-axis fallback.
+///
+/// Each step the measured directions are compared with those the estimate predicts, in the body
+/// frame: `e = a_hat x v_hat + m_hat x w_hat`, with `v_hat = q* (0, 0, -1) q` the predicted
+/// "up" specific force and `w_hat = q* b q` the predicted field direction (`b` from
+/// `reference_direction`). The gyro is corrected by a PI law, `omega' = omega + k_p e + c`,
+/// `c' = k_i e`, and integrated exactly. The accelerometer is taken for gravity: no centripetal
+/// correction, no gate (the published algorithm); only unusable vectors are skipped.
 #[derive(Debug, Clone)]
 pub struct Mahony<R: Real> {
     params: MahonyParams,

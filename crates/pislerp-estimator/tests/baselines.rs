@@ -82,9 +82,7 @@ fn mahony_integral_removes_a_constant_gyro_bias() {
 #[test]
 fn gyro_only_integrates_exact_rates_exactly() {
     let samples = coordinated_turn(0.4, 25.0, 60.0, 60.0, DVec3::ZERO);
-    for step in
-        [pislerp_estimator::pi_slerp::GyroStep::Exact, pislerp_estimator::pi_slerp::GyroStep::SmallRotations]
-    {
+    for step in [pislerp_estimator::GyroStep::Exact, pislerp_estimator::GyroStep::SmallRotations] {
         let mut g = GyroOnly::new(
             GyroOnlyParams { gyro_step: step, ..Default::default() },
             Initialisation::Given(turn_start(0.4)),

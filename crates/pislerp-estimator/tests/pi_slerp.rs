@@ -5,10 +5,9 @@ mod common;
 
 use common::*;
 use glam::{DQuat, DVec3};
-use pislerp_estimator::pi_slerp::{Gains, GyroStep, HardIron, MagGate, RestDetection};
-use pislerp_estimator::vector_attitude::{field_first, gravity_first};
 use pislerp_estimator::{
-    AttitudeEstimator, CentripetalModel, Initialisation, PiSlerp, PiSlerpParams, Sample,
+    AttitudeEstimator, CentripetalModel, Gains, GyroStep, HardIron, Initialisation, MagGate, PiSlerp,
+    PiSlerpParams, RestDetection, Sample, field_first, gravity_first,
 };
 use pislerp_quat::{angle_between, log, slerp, small_rotations, to_euler_zyx};
 
@@ -107,7 +106,7 @@ fn paper_setting_equals_the_paper_transcription() {
         r.step(s);
         assert!(angle_between(f.attitude(), r.q) < 1e-12, "{:?} vs {:?}", f.attitude(), r.q);
     }
-    assert!((f.state().bias_correction_rad_s - r.c).length() < 1e-12);
+    assert!((-f.state().gyro_bias_rad_s() - r.c).length() < 1e-12);
 }
 
 #[test]
@@ -310,12 +309,12 @@ fn mag_gate_adopts_a_field_that_persists_past_the_rejection_limit() {
     assert!(rejected[at(1.0)..at(19.9)].iter().all(|r| *r), "rejected for the first 20 s");
     assert!(err[at(19.9)] < 1e-9, "heading held while rejecting: {} deg", err[at(19.9)]);
     assert!(rejected[at(20.1)..].iter().all(|r| !*r), "adopted after 20 s");
-    assert!(state.mag_gate_ref_ned.is_some());
+    assert!(state.mag_gate_field_ned_nt().is_some());
     // Adopted, the turned field sets the heading: 10 deg off the truth after 80 s = 16 tau.
     assert!((err.last().unwrap() - 10.0).abs() < 0.1, "final error {} deg", err.last().unwrap());
     let (err_inf, rejected_inf, state_inf) = run_with(f64::INFINITY);
     assert!(rejected_inf[1..].iter().all(|r| *r));
-    assert!(state_inf.mag_gate_ref_ned.is_none());
+    assert!(state_inf.mag_gate_field_ned_nt().is_none());
     assert!(err_inf.iter().all(|e| *e < 1e-9));
 }
 
@@ -350,7 +349,7 @@ fn hard_iron_fit_recovers_heading_under_an_offset_larger_than_the_field() {
         (last_100_s.iter().fold(0.0f64, |m, e| m.max(*e)).to_degrees(), f.state())
     };
     let (with_fit_deg, state) = final_error_deg(Some(HardIron::default()));
-    let fitted = state.hard_iron.and_then(|h| h.offset).expect("an accepted offset");
+    let fitted = state.hard_iron_offset_nt().expect("an accepted offset");
     assert!((fitted - offset).length() < 50.0, "fitted {fitted} vs {offset}");
     assert!(with_fit_deg < 0.5, "with the fit: {with_fit_deg} deg");
     // Without it the magnetometer gate rejects the offset field, gives up after 60 s and the
@@ -427,7 +426,7 @@ fn angle_of_attack_is_estimated_in_a_turn_without_flow_angles() {
         };
         let mut f = PiSlerp::<f64>::new(p, 1.0 / 60.0, given(att)).unwrap();
         let err = run(&mut f, &samples);
-        (rms(&err[err.len() - 3600..]).to_degrees(), f.state().alpha_rad.to_degrees())
+        (rms(&err[err.len() - 3600..]).to_degrees(), f.state().angle_of_attack_rad().to_degrees())
     };
     let (with_deg, alpha_deg) = run_with(Some(30.0));
     assert!((alpha_deg - 6.0).abs() < 0.3, "estimated alpha {alpha_deg} deg");
@@ -442,7 +441,7 @@ fn angle_of_attack_is_estimated_in_a_turn_without_flow_angles() {
         PiSlerp::<f64>::new(PiSlerpParams { rest: None, ..PiSlerpParams::default() }, 1.0 / 60.0, given(att))
             .unwrap();
     run(&mut f, &given_samples);
-    assert_eq!(f.state().alpha_rad, 0.0);
+    assert_eq!(f.state().angle_of_attack_rad(), 0.0);
 }
 
 #[test]
@@ -565,27 +564,17 @@ fn state_round_trip_and_reset() {
     run(&mut f, &samples[..60]);
     let saved = f.state();
     // Saved between two corrections (its attitude's norm a few ulp off 1): restored as it was.
-    assert!(saved.since_correction_s > 0.0 && f.status().correction_skipped);
+    assert!(saved.since_correction_s() > 0.0 && f.status().correction_skipped);
     let mut g = f.clone();
     run(&mut f, &samples[60..]);
     assert!(g.set_state(saved));
     run(&mut g, &samples[60..]);
     assert_eq!(f.attitude(), g.attitude());
-    let mut bad = saved;
-    bad.attitude = DQuat::from_xyzw(0.0, 0.0, 0.0, 0.0);
-    assert!(!g.set_state(bad));
-    let mut nan_alpha = saved;
-    nan_alpha.alpha_rad = f64::NAN;
-    assert!(!g.set_state(nan_alpha));
-    let mut inf_bias = saved;
-    inf_bias.acc_bias_m_s2 = DVec3::new(f64::INFINITY, 0.0, 0.0);
-    assert!(!g.set_state(inf_bias));
-    let mut nan_mag_bias = saved;
-    nan_mag_bias.mag_bias_nt = DVec3::new(0.0, f64::NAN, 0.0);
-    assert!(!g.set_state(nan_mag_bias));
+    // (A state with a non-finite number or a zero attitude is refused: the unit test in
+    // `pi_slerp/state_tests.rs`, which can build one.)
     g.reset();
     assert_eq!(g.attitude(), q);
-    assert_eq!(g.state().bias_correction_rad_s, DVec3::ZERO);
+    assert_eq!(g.state().gyro_bias_rad_s(), DVec3::ZERO);
 }
 
 #[test]
@@ -667,7 +656,7 @@ fn accelerometer_bias_is_learned_in_turns() {
         let mut f = PiSlerp::<f64>::new(p, 1.0 / 60.0, given(turn_start(0.4))).unwrap();
         let err = run(&mut f, &samples);
         let n = err.len();
-        (rms(&err[n / 2..]).to_degrees(), f.state().acc_bias_m_s2)
+        (rms(&err[n / 2..]).to_degrees(), f.state().acc_bias_m_s2())
     };
     let (with, learned) = run_with(Some(100.0));
     let (without, none) = run_with(None);
@@ -731,7 +720,7 @@ fn mag_bias_loop_learns_a_body_fixed_offset_and_removes_its_heading_error() {
         };
         let mut f = PiSlerp::<f64>::new(params, 0.01, given(samples[0].1)).unwrap();
         let err = run(&mut f, &samples);
-        (rms(&err[err.len() - 10_000..]).to_degrees(), f.state().mag_bias_nt)
+        (rms(&err[err.len() - 10_000..]).to_degrees(), f.state().mag_bias_nt())
     };
     let (with_deg, learned) = final_run(Some(30.0));
     assert!((learned - offset).length() < 200.0, "learned {learned} vs {offset}");
@@ -752,7 +741,7 @@ fn mag_bias_loop_needs_a_reference_in_the_samples() {
     let params = PiSlerpParams { mag_bias_tau_s: Some(30.0), hard_iron: None, ..PiSlerpParams::default() };
     let mut f = PiSlerp::<f64>::new(params, 0.01, given(samples[0].1)).unwrap();
     run(&mut f, &samples);
-    assert_eq!(f.state().mag_bias_nt, DVec3::ZERO);
+    assert_eq!(f.state().mag_bias_nt(), DVec3::ZERO);
 }
 
 #[test]
@@ -806,7 +795,7 @@ fn error_gain_leaves_zero_mean_disturbances_to_the_slow_loop() {
         let params = PiSlerpParams { error_gain_ref_deg, rest: None, ..PiSlerpParams::default() };
         let mut f = PiSlerp::<f64>::new(params, 1.0 / 60.0, given(q)).unwrap();
         let err = run(&mut f, &samples);
-        (rms(&err).to_degrees(), f.state().error_lp_ned_rad.length().to_degrees())
+        (rms(&err).to_degrees(), f.state().persistent_error_ned_rad().length().to_degrees())
     };
     let (adaptive_deg, lp_deg) = run_with(Some(2.0));
     let (fixed_deg, _) = run_with(None);

@@ -6,9 +6,9 @@ mod common;
 
 use common::*;
 use glam::{DQuat, DVec3};
-use pislerp_estimator::pi_slerp::{Construction, Gains, GyroStep, HardIron, MagGate, RestDetection};
 use pislerp_estimator::{
-    AttitudeEstimator, CentripetalModel, Initialisation, PiSlerp, PiSlerpParams, Sample,
+    AttitudeEstimator, CentripetalModel, Construction, Gains, GyroStep, HardIron, Initialisation, MagGate,
+    PiSlerp, PiSlerpParams, RestDetection, Sample,
 };
 use pislerp_quat::{Quaternion, Real, Vector3, log};
 
@@ -107,7 +107,7 @@ fn trajectory_hash<R: Real>(f: &mut PiSlerp<R>, samples: &[Sample<R>]) -> u64 {
         for x in q {
             mix(x.to_f64().to_bits());
         }
-        let c = f.state().bias_correction_rad_s;
+        let c = -f.state().gyro_bias_rad_s();
         for x in [c.x(), c.y(), c.z()] {
             mix(x.to_f64().to_bits());
         }
@@ -209,7 +209,7 @@ fn corrects_once_per_interval_and_defers_past_an_unusable_accelerometer() {
     let expected: Vec<usize> =
         (0..600).filter(|i| if *i < 299 { i % 6 == 5 } else { *i >= 300 && (i - 300) % 6 == 0 }).collect();
     assert_eq!(corrected, expected);
-    assert!(f.state().since_correction_s < 0.1);
+    assert!(f.state().since_correction_s() < 0.1);
 }
 
 #[test]

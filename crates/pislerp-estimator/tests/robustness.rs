@@ -4,10 +4,9 @@
 //! (proptest over NaN, infinities, zeros, denormals, huge values and bad time steps, from every
 //! kind of start).
 
-use pislerp_estimator::pi_slerp::PiSlerpParams;
 use pislerp_estimator::{
     AttitudeEstimator, ConfigError, GyroOnly, GyroOnlyParams, Initialisation, MAX_GYRO_RAD_S, Madgwick,
-    MadgwickParams, Mahony, MahonyParams, PiSlerp, Sample,
+    MadgwickParams, Mahony, MahonyParams, PiSlerp, PiSlerpParams, Sample,
 };
 use proptest::prelude::*;
 

@@ -4,7 +4,7 @@
 //! cancellation-prone region near upside down where the earth-frame form defers.
 
 use glam::{DQuat, DVec3, Quat, Vec3};
-use pislerp_estimator::vector_attitude::{gravity_first, gravity_first_ned, level_correction_ned};
+use pislerp_estimator::{gravity_first, gravity_first_ned, level_correction_ned};
 use pislerp_quat::{angle_between, rotation_between};
 use proptest::prelude::*;
 

@@ -2,10 +2,10 @@
 //! the `--config` file of `pislerp estimate`). Every key is documented in `configs/README.md`.
 
 use glam::DQuat;
-use pislerp_estimator::pi_slerp::{Construction, Gains, GyroStep, HardIron, MagGate, RestDetection};
 use pislerp_estimator::{
-    AttitudeEstimator, CentripetalModel, GyroOnly, GyroOnlyParams, Initialisation, Madgwick, MadgwickParams,
-    Mahony, MahonyParams, PiSlerp, PiSlerpParams,
+    AttitudeEstimator, CentripetalModel, Construction, Gains, GyroOnly, GyroOnlyParams, GyroStep, HardIron,
+    Initialisation, Madgwick, MadgwickParams, MagGate, Mahony, MahonyParams, PiSlerp, PiSlerpParams,
+    RestDetection,
 };
 use serde::Deserialize;
 

@@ -95,8 +95,7 @@ fn consumer_set_finds_the_gyro_bias_and_the_hard_iron_in_flight() {
         f.update(s);
         assert!(!f.status().at_rest, "rest declared in flight at t = {}", row.t_s);
         bias_err.push((row.t_s, (f.gyro_bias_rad_s() - bias).length().to_degrees()));
-        let offset =
-            f.state().hard_iron.and_then(|h| h.offset).unwrap_or(DVec3::ZERO) + f.state().mag_bias_nt;
+        let offset = f.state().hard_iron_offset_nt().unwrap_or(DVec3::ZERO) + f.state().mag_bias_nt();
         iron_err.push((row.t_s, (offset - hard_iron).length()));
     }
     let bias_s = settled_after(&bias_err, 0.1);
@@ -111,5 +110,5 @@ fn consumer_set_finds_the_gyro_bias_and_the_hard_iron_in_flight() {
     for s in &samples {
         plain.update(s);
     }
-    assert!(plain.state().hard_iron.and_then(|h| h.offset).is_none(), "the consumer set's fit accepted");
+    assert!(plain.state().hard_iron_offset_nt().is_none(), "the consumer set's fit accepted");
 }

@@ -1,4 +1,4 @@
-//! The correction of PI-SLERP (steps 2-7 of the [module docs](super)), in stages, each a function:
+//! The correction of PI-SLERP (steps 2-7 of the step in [`PiSlerp`]'s docs), in stages, each a function:
 //!
 //! 1. [`interval_means`](PiSlerp::interval_means): the interval's mean accelerometer, gyro and
 //!    magnetometer readings, the hard iron removed from the magnetometer's mean (the fit takes
@@ -38,7 +38,7 @@ impl<R: Real> PiSlerp<R> {
     /// The full step of a sample whose correction is due (every sample before initialisation and
     /// at `correction_interval_s == 0`): propagation and the accelerometer/magnetometer
     /// correction, with gains for the time since the last correction (`elapsed_s`, this sample's
-    /// interval included), in the stages of the [module docs](self). Inlined into `update` (out
+    /// interval included), in the stages of this file's docs. Inlined into `update` (out
     /// of line, the call and its argument copies cost 60 instructions more on the correction step
     /// and 20 on the steps between).
     #[inline(always)]
@@ -63,7 +63,7 @@ impl<R: Real> PiSlerp<R> {
         // The rest of the step works in the earth frame: the vectors are rotated there once with
         // the predicted attitude (one matrix for four rotations) and the accelerometer/magnetometer
         // attitude is found as the earth-frame correction `C = q_am conj(q_pred)`. The rotations
-        // are those of the module docs, applied on the other side: `log(C)` is the earth-frame form
+        // are those of `PiSlerp`'s docs, applied on the other side: `log(C)` is the earth-frame form
         // `R e` of the body-frame error `e`, and `q_pred exp(K_p e) = exp(K_p R e) q_pred`.
         let r = BodyToEarth::<R::Vec3>::new(q_pred);
         let acc_ned = self.gated_acc_ned(acc, &r);

@@ -65,7 +65,7 @@ impl Default for HardIron {
 
 /// The running averages of the sphere fit and its accepted offset.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct HardIronState<R: Real> {
+pub(crate) struct HardIronState<R: Real> {
     /// The origin `m_0` of the readings (the first one), the magnetometer's unit.
     pub origin: R::Vec3,
     /// The scale `s` of the readings (the first reading's norm), the magnetometer's unit.

@@ -1,67 +1,5 @@
-//! The paper's PI-SLERP filter (sections 3-5) and its improvements, each a switch in
-//! [`PiSlerpParams`].
-//!
-//! One step, with the paper's equation numbers:
-//! 1. **Propagation** (eq. 5): `q_pred = q * dq((omega + c) dt)`, `c` the integral's bias
-//!    correction (body frame, rad/s), `dq` the paper's successive small rotations or the exact
-//!    exponential map.
-//! 2. **Centripetal correction** (eqs. 8, 15): `a' = a - omega x v`, `v = (V, 0, 0)` the airspeed
-//!    along the body x axis (or the flow-angle-aware velocity).
-//! 3. **Gate**: `a'` is used only while `0.8 g <= |a'| <= 1.2 g` (improved: the earth-frame
-//!    low-pass of `a'` is gated instead, and the magnetometer is used only while its norm and dip
-//!    agree with the reference).
-//! 4. **Accelerometer/magnetometer attitude** `q_am` (section 4.3, eqs. 9-19): field first then
-//!    gravity about it (paper), or gravity first (improved). Without a usable magnetometer:
-//!    `q_pred` tilted onto the accelerometer (heading kept).
-//! 5. **Error** (eqs. 24-25): `q_e = conj(q_pred) q_am`, the error as a body-frame rotation vector
-//!    `e = log(q_e)`, its angle `|e| = 2 acos(|w_e|)`. (Eq. 24 writes the earth-frame error
-//!    `q_am conj(q_pred)`; it has the same angle, and the body-frame form is what the integral
-//!    needs, since a gyro bias lives in the body frame.)
-//! 6. **Integral** (eqs. 26-28): the integral quaternion is rotated by `K_i` times the error each
-//!    step. Written as a rate, `c <- c + (K_i/dt) e`: the per-step integral rotation
-//!    `q_I = exp(c dt)` is then composed with the gyro increment in step 1.
-//! 7. **SLERP** (eqs. 20-23, 29): `q = slerp(q_pred, q_am, K_p)`, evaluated as
-//!    `q_pred exp(K_p e)`, the same rotation (`slerp(a, b, t) = a (conj(a) b)^t`) without a
-//!    second trigonometric call. Improved (`adaptive_gain.rs`): the fraction grows with the
-//!    rotation rate, `K_p (1 + |omega| / rate_gain_ref)`, since the gyro's scale and
-//!    misalignment errors add attitude error in proportion to the rotation, and the whole loop
-//!    speeds up while the error persists (a gyro falling behind).
-//!
-//! Before step 4 the improved filter also removes the magnetometer's hard iron (the sphere fit of
-//! `hard_iron.rs` and the bias loop against the given reference of `mag_bias.rs`) and the
-//! accelerometer's estimated bias.
-//!
-//! ## Multi-rate correction (`correction_interval_s`, `correction_max_rotation_deg`)
-//! Steps 2-7 and the estimators around them (accelerometer bias, angle of attack, magnetometer
-//! gate, hard-iron fit, rest detection) run once per correction: at most `correction_interval_s`
-//! apart (default 0.3 s; 0: every sample, the paper's filter, bit for bit the filter before this
-//! option), and sooner once the gyro has turned by `correction_max_rotation_deg` (default 2 deg)
-//! since the last one. Every sample takes step 1 (without renormalisation between corrections,
-//! [`GyroStep::apply_between_corrections`]) and adds its accelerometer, gyro and magnetometer
-//! readings to the interval's sums; the first sample with a usable accelerometer once a
-//! correction is due corrects with the interval's mean readings (turned to its own body frame)
-//! and with every gain computed for the elapsed time, so the filter's time constants keep their
-//! meaning in seconds. Those samples report `Status::correction_skipped`. The usual step between
-//! corrections takes a short path straight from the sample (`propagate_from_sample`, bit for
-//! bit the checked path); it costs about an eighth of a correction step (benches/README.md).
-//! Why the rotation trigger: the mean of the accelerometer stands for gravity at the interval's
-//! middle only to first order in the interval's rotation, so a fixed long interval loses
-//! accuracy in fast rotation (BROAD's fast trials), while slow flight needs no more than a few
-//! corrections a second. The accuracy of each setting is measured in
-//! `configs/sweeps/pi-slerp-correction-rotation.md` (and, for the interval alone, with the
-//! magnetometer reading of the correction's sample instead of the mean,
-//! `configs/sweeps/pi-slerp-correction-interval.md`).
-//!
-//! ## How eqs. 28-29 are read
-//! In the available text the PI law's equations are garbled. Read as written in the rest of the
-//! paper, the proportional part is the SLERP fraction `t = K_p` of each step (a first-order
-//! correction of noise, scale and misalignment effects towards `q_am`), and the integral part is
-//! the accumulated rotation `q_I`, "rotated by K_i times the error each step" (eq. 27), that is
-//! applied with every gyro step (eq. 28). This is the only reading in which the integral removes a
-//! constant gyro bias: at steady state the error is zero on average and `q_I` is the rotation
-//! `exp(-b dt)` that cancels the bias `b` each step (the crate's tests show a constant bias being
-//! removed). A reading where the integral only increases the SLERP fraction would still leave a
-//! steady error of `b dt / K_p` per step against a constant bias.
+//! The PI-SLERP filter [`PiSlerp`] (its docs give the step with the paper's equation numbers),
+//! its state [`PiSlerpState`] and its parameters [`PiSlerpParams`].
 
 mod adaptive_gain;
 mod air_motion;
@@ -72,9 +10,14 @@ mod hard_iron;
 mod mag_bias;
 mod mag_gate;
 mod params;
+mod state;
+#[cfg(test)]
+mod state_tests;
 
-pub use hard_iron::{HardIron, HardIronState};
+pub use hard_iron::HardIron;
+pub(crate) use hard_iron::HardIronState;
 pub use params::{Construction, Gains, GyroStep, MagGate, PiSlerpParams, RestDetection};
+pub use state::PiSlerpState;
 
 use params::Coefficients;
 use pislerp_quat::{Quaternion, Real, Vector3};
@@ -85,70 +28,72 @@ use crate::init::start;
 use crate::input::{Checked, check, usable};
 use crate::sample::{Sample, Status};
 
-/// The filter's state: everything that changes from step to step. Readable and restorable
-/// ([`PiSlerp::state`], [`PiSlerp::set_state`]).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PiSlerpState<R: Real> {
-    /// Attitude, body (FRD) -> earth (NED), unit quaternion.
-    pub attitude: R::Quat,
-    /// The integral's correction added to the gyro, body frame, rad/s (minus the estimated bias).
-    pub bias_correction_rad_s: R::Vec3,
-    /// `false` until the first attitude has been set.
-    pub initialised: bool,
-    /// The reference field in use when samples carry none (NED, the magnetometer's unit): built
-    /// from the first magnetometer sample, so heading is then relative to magnetic north.
-    pub own_mag_ref_ned: Option<R::Vec3>,
-    /// How long the rest conditions have held, s.
-    pub rest_time_s: R,
-    /// The low-passed corrected accelerometer in the earth frame, m/s^2 (with
-    /// `acc_lowpass_tau_s`; `None` until the first accepted reading).
-    pub acc_lowpass_ned_m_s2: Option<R::Vec3>,
-    /// The accelerometer-bias estimate, body frame, m/s^2 (with `acc_bias_tau_s`).
-    pub acc_bias_m_s2: R::Vec3,
-    /// How long the magnetometer gate has rejected every reading, s.
-    pub mag_rejected_s: R,
-    /// The field the magnetometer gate judges against once a rejection outlasted
-    /// `MagGate::max_rejection_s` (NED, the magnetometer's unit); `None`: the reference.
-    pub mag_gate_ref_ned: Option<R::Vec3>,
-    /// The hard-iron fit (with `hard_iron`; `None` until the first magnetometer reading).
-    pub hard_iron: Option<HardIronState<R>>,
-    /// The angle-of-attack estimate of the centripetal correction, rad (with
-    /// `alpha_estimation_tau_s`; 0 otherwise).
-    pub alpha_rad: R,
-    /// `(sin, cos)` of `alpha_rad`, carried along with it.
-    pub alpha_sin_cos: (R, R),
-    /// The low-passed airspeed whose derivative is the airspeed's rate, m/s (with
-    /// `airspeed_rate_tau_s`; `None` until the first airspeed).
-    pub airspeed_lp_m_s: Option<R>,
-    /// The body rates low-passed like the accelerometer (with `acc_lowpass_tau_s`), rad/s: the
-    /// angle-of-attack estimate correlates them with the low-passed accelerometer residual.
-    pub gyr_lp_rad_s: R::Vec3,
-    /// The low-passed `|gyr - gyr_lp|^2`, (rad/s)^2: how rough the air is (turbulence shakes the
-    /// rates); the angle-of-attack estimate slows down by `1 / (1 + roughness / (0.01 rad/s)^2)`.
-    pub gyr_roughness_rad2_s2: R,
-    /// The magnetometer-bias estimate, body frame, the magnetometer's unit (with
-    /// `mag_bias_tau_s`; zero otherwise).
-    pub mag_bias_nt: R::Vec3,
-    /// The earth-frame error low-passed with `error_gain_tau_s`, rad (with `error_gain_ref_deg`;
-    /// zero otherwise): how far the gyro has persistently fallen behind.
-    pub error_lp_ned_rad: R::Vec3,
-    /// Time since the last correction, s (`correction_interval_s`; the samples since then have
-    /// propagated with the gyro only).
-    pub since_correction_s: R,
-    /// Sum of the usable accelerometer readings since the last correction, body frame, m/s^2.
-    pub acc_sum_m_s2: R::Vec3,
-    /// Sum of the gyro readings of those samples, body frame, rad/s.
-    pub gyr_sum_rad_s: R::Vec3,
-    /// How many readings the two sums hold.
-    pub readings_since_correction: u32,
-    /// Sum of the usable magnetometer readings since the last correction, body frame, the
-    /// magnetometer's unit.
-    pub mag_sum_nt: R::Vec3,
-    /// How many readings `mag_sum_nt` holds.
-    pub mag_readings_since_correction: u32,
-}
-
-/// The PI-SLERP attitude filter. See the [module docs](self) for the step.
+/// The PI-SLERP attitude filter (`pi-slerp`).
+///
+/// The paper's PI-SLERP filter (sections 3-5) and its improvements, each a switch in
+/// [`PiSlerpParams`].
+///
+/// One step, with the paper's equation numbers:
+/// 1. **Propagation** (eq. 5): `q_pred = q * dq((omega + c) dt)`, `c` the integral's bias
+///    correction (body frame, rad/s), `dq` the paper's successive small rotations or the exact
+///    exponential map.
+/// 2. **Centripetal correction** (eqs. 8, 15): `a' = a - omega x v`, `v = (V, 0, 0)` the airspeed
+///    along the body x axis (or the flow-angle-aware velocity).
+/// 3. **Gate**: `a'` is used only while `0.8 g <= |a'| <= 1.2 g` (improved: the earth-frame
+///    low-pass of `a'` is gated instead, and the magnetometer is used only while its norm and dip
+///    agree with the reference).
+/// 4. **Accelerometer/magnetometer attitude** `q_am` (section 4.3, eqs. 9-19): field first then
+///    gravity about it (paper), or gravity first (improved). Without a usable magnetometer:
+///    `q_pred` tilted onto the accelerometer (heading kept).
+/// 5. **Error** (eqs. 24-25): `q_e = conj(q_pred) q_am`, the error as a body-frame rotation vector
+///    `e = log(q_e)`, its angle `|e| = 2 acos(|w_e|)`. (Eq. 24 writes the earth-frame error
+///    `q_am conj(q_pred)`; it has the same angle, and the body-frame form is what the integral
+///    needs, since a gyro bias lives in the body frame.)
+/// 6. **Integral** (eqs. 26-28): the integral quaternion is rotated by `K_i` times the error each
+///    step. Written as a rate, `c <- c + (K_i/dt) e`: the per-step integral rotation
+///    `q_I = exp(c dt)` is then composed with the gyro increment in step 1.
+/// 7. **SLERP** (eqs. 20-23, 29): `q = slerp(q_pred, q_am, K_p)`, evaluated as
+///    `q_pred exp(K_p e)`, the same rotation (`slerp(a, b, t) = a (conj(a) b)^t`) without a
+///    second trigonometric call. Improved (`adaptive_gain.rs`): the fraction grows with the
+///    rotation rate, `K_p (1 + |omega| / rate_gain_ref)`, since the gyro's scale and
+///    misalignment errors add attitude error in proportion to the rotation, and the whole loop
+///    speeds up while the error persists (a gyro falling behind).
+///
+/// Before step 4 the improved filter also removes the magnetometer's hard iron (the sphere fit of
+/// `hard_iron.rs` and the bias loop against the given reference of `mag_bias.rs`) and the
+/// accelerometer's estimated bias.
+///
+/// ## Multi-rate correction (`correction_interval_s`, `correction_max_rotation_deg`)
+/// Steps 2-7 and the estimators around them (accelerometer bias, angle of attack, magnetometer
+/// gate, hard-iron fit, rest detection) run once per correction: at most `correction_interval_s`
+/// apart (default 0.3 s; 0: every sample, the paper's filter, bit for bit the filter before this
+/// option), and sooner once the gyro has turned by `correction_max_rotation_deg` (default 2 deg)
+/// since the last one. Every sample takes step 1 (without renormalisation between corrections,
+/// `GyroStep::apply_between_corrections`) and adds its accelerometer, gyro and magnetometer
+/// readings to the interval's sums; the first sample with a usable accelerometer once a
+/// correction is due corrects with the interval's mean readings (turned to its own body frame)
+/// and with every gain computed for the elapsed time, so the filter's time constants keep their
+/// meaning in seconds. Those samples report `Status::correction_skipped`. The usual step between
+/// corrections takes a short path straight from the sample (`propagate_from_sample`, bit for
+/// bit the checked path); it costs about an eighth of a correction step (benches/README.md).
+/// Why the rotation trigger: the mean of the accelerometer stands for gravity at the interval's
+/// middle only to first order in the interval's rotation, so a fixed long interval loses
+/// accuracy in fast rotation (BROAD's fast trials), while slow flight needs no more than a few
+/// corrections a second. The accuracy of each setting is measured in
+/// `configs/sweeps/pi-slerp-correction-rotation.md` (and, for the interval alone, with the
+/// magnetometer reading of the correction's sample instead of the mean,
+/// `configs/sweeps/pi-slerp-correction-interval.md`).
+///
+/// ## How eqs. 28-29 are read
+/// In the available text the PI law's equations are garbled. Read as written in the rest of the
+/// paper, the proportional part is the SLERP fraction `t = K_p` of each step (a first-order
+/// correction of noise, scale and misalignment effects towards `q_am`), and the integral part is
+/// the accumulated rotation `q_I`, "rotated by K_i times the error each step" (eq. 27), that is
+/// applied with every gyro step (eq. 28). This is the only reading in which the integral removes a
+/// constant gyro bias: at steady state the error is zero on average and `q_I` is the rotation
+/// `exp(-b dt)` that cancels the bias `b` each step (the crate's tests show a constant bias being
+/// removed). A reading where the integral only increases the SLERP fraction would still leave a
+/// steady error of `b dt / K_p` per step against a constant bias.
 #[derive(Debug, Clone)]
 pub struct PiSlerp<R: Real> {
     params: PiSlerpParams,
@@ -214,7 +159,8 @@ impl<R: Real> PiSlerp<R> {
         &self.params
     }
 
-    /// The current state.
+    /// The current state (a copy: read it through its accessors, or keep it and restore it with
+    /// [`set_state`](Self::set_state)).
     pub fn state(&self) -> PiSlerpState<R> {
         self.state
     }
@@ -222,29 +168,10 @@ impl<R: Real> PiSlerp<R> {
     /// Restores a state (e.g. one saved earlier). A zero or non-finite attitude, or any other
     /// non-finite number, is refused (`false`, state unchanged); an attitude whose squared norm is
     /// more than 1e-4 from 1 is renormalised. (Between corrections the attitude's norm walks by
-    /// rounding only, a few ulp a step, [`GyroStep::apply_between_corrections`]: a state saved
+    /// rounding only, a few ulp a step, in the gyro step without renormalisation: a state saved
     /// there is restored as it was, so the filter goes on bit for bit.)
     pub fn set_state(&mut self, state: PiSlerpState<R>) -> bool {
-        let finite = state.bias_correction_rad_s.is_finite()
-            && state.rest_time_s.is_finite()
-            && state.acc_bias_m_s2.is_finite()
-            && state.mag_bias_nt.is_finite()
-            && state.error_lp_ned_rad.is_finite()
-            && state.mag_rejected_s.is_finite()
-            && state.alpha_rad.is_finite()
-            && state.alpha_sin_cos.0.is_finite()
-            && state.alpha_sin_cos.1.is_finite()
-            && state.gyr_lp_rad_s.is_finite()
-            && state.gyr_roughness_rad2_s2.is_finite()
-            && state.since_correction_s.is_finite()
-            && state.acc_sum_m_s2.is_finite()
-            && state.gyr_sum_rad_s.is_finite()
-            && state.mag_sum_nt.is_finite()
-            && state.acc_lowpass_ned_m_s2.is_none_or(|v| v.is_finite())
-            && state.airspeed_lp_m_s.is_none_or(|v| v.is_finite())
-            && state.own_mag_ref_ned.is_none_or(|v| v.is_finite())
-            && state.mag_gate_ref_ned.is_none_or(|v| v.is_finite())
-            && state.hard_iron.is_none_or(|h| h.is_finite());
+        let finite = state.is_finite();
         let near_unit = (state.attitude.length_squared() - R::ONE).abs() <= R::from_f64(1e-4);
         let attitude =
             if near_unit { Some(state.attitude) } else { pislerp_quat::try_normalize(state.attitude) };
