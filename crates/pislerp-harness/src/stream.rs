@@ -8,7 +8,7 @@
 //! infinite or absurd are data: the estimators reject or skip them and the harness counts them
 //! (`rejected_samples`, `acc_rejected_samples`, ...). The header must name each column once; a
 //! file is read only if it is a regular file within
-//! [`MAX_DATA_INPUT_BYTES`](crate::io::limits::MAX_DATA_INPUT_BYTES), and at most
+//! [`MAX_DATA_INPUT_BYTES`], and at most
 //! [`MAX_STREAM_SAMPLES`] rows are read.
 
 use std::io::{Read, Write};
