@@ -10,7 +10,7 @@ use std::path::Path;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use pislerp_harness::import::sensor_log::Window;
 use pislerp_harness::import::ulog::read_ulog;
-use pislerp_harness::stream::write_stream;
+use pislerp_harness::io::stream::write_stream;
 
 fn bench_import(c: &mut Criterion) {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fixtures/ulog/sample.ulg");

@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
-use crate::csv_numbers::Precision;
+use crate::io::csv_numbers::Precision;
 
 /// Attitude estimation for fixed-wing UAVs with a MEMS IMU and magnetometer (PI-SLERP filter).
 ///

@@ -56,3 +56,39 @@ fn bad_family_files_are_one_line() {
         assert!(line.contains(expected), "{text}: {line}");
     }
 }
+
+#[test]
+fn an_output_that_is_an_input_is_refused_and_the_inputs_stay() {
+    let d = tempfile::tempdir().unwrap();
+    let flight = d.path().join("flight.toml");
+    std::fs::copy(repo("configs/smoke.toml"), &flight).unwrap();
+    let f = family(
+        d.path(),
+        "runs = 1\n[[flights]]\nconfig = \"flight.toml\"\nclass = \"t\"\nhalf = \"check\"\n",
+    );
+    // An estimators file named summary.json: `--out` its directory would overwrite it.
+    let estimators = d.path().join("summary.json");
+    std::fs::write(&estimators, "[[estimators]]\nname = \"gyro-only\"\n").unwrap();
+    let inputs = [&f, &flight, &estimators];
+    let before: Vec<Vec<u8>> = inputs.iter().map(|p| std::fs::read(p).unwrap()).collect();
+    for (out, expected) in [
+        (f.clone(), "--out is the same file as FAMILY"),
+        (flight.clone(), "--out is the same file as a flight's config"),
+        (d.path().to_path_buf(), "--out's summary.json is the same file as --config"),
+    ] {
+        let o = pislerp()
+            .arg("family")
+            .arg(&f)
+            .arg("--config")
+            .arg(&estimators)
+            .arg("--out")
+            .arg(&out)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1), "{}", out.display());
+        let line = one_error_line(&o);
+        assert!(line.contains(expected), "{}: {line}", out.display());
+        let after: Vec<Vec<u8>> = inputs.iter().map(|p| std::fs::read(p).unwrap()).collect();
+        assert_eq!(before, after, "{}", out.display());
+    }
+}

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use glam::{DQuat, DVec3};
-use pislerp_harness::stream::{Stream, StreamRow, read_stream_file};
+use pislerp_harness::io::stream::{Stream, StreamRow, read_stream_file};
 
 mod common;
 use common::{one_error_line, pislerp};

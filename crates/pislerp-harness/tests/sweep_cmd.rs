@@ -227,7 +227,7 @@ fn committed_sweep_grids_parse_and_build() {
             continue;
         }
         seen += 1;
-        let grid = pislerp_harness::sweep_grid::Grid::load(&path).unwrap_or_else(|e| panic!("{e}"));
+        let grid = pislerp_harness::sweep::grid::Grid::load(&path).unwrap_or_else(|e| panic!("{e}"));
         let specs = grid.specs().unwrap_or_else(|e| panic!("{e}"));
         // The run configs are in the repository; the BROAD directory holds 12 trials.
         for c in &grid.data.run_configs {
@@ -235,11 +235,7 @@ fn committed_sweep_grids_parse_and_build() {
         }
         let items = 12 * u64::from(grid.data.broad.is_some()) + grid.data.run_configs.len() as u64;
         assert!(items > 0, "{}", path.display());
-        assert!(
-            specs.len() as u64 * items <= pislerp_harness::sweep_cmd::DEFAULT_MAX_RUNS,
-            "{}",
-            path.display()
-        );
+        assert!(specs.len() as u64 * items <= pislerp_harness::sweep::DEFAULT_MAX_RUNS, "{}", path.display());
     }
     assert!(seen >= 3, "the pi-slerp, madgwick and mahony grids");
 }

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use serde::Deserialize;
 
 use crate::error::CliError;
-use crate::estimators::EstimatorSpec;
+use crate::estimation::estimators::EstimatorSpec;
 use crate::io::read_toml;
 use crate::scenario::{LoadedConfig, check_labels, load_config};
 

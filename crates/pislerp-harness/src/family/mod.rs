@@ -9,21 +9,22 @@
 mod config;
 mod report;
 
-pub use config::{FamilyFile, FamilyFlight, Half};
-pub use report::{Aggregate, FlightResult, aggregates};
+use config::{FamilyFile, FamilyFlight};
+use report::{FlightResult, aggregates};
 
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use pislerp_estimator::Initialisation;
 use rayon::prelude::*;
 
 use crate::cli::FamilyArgs;
-use crate::drive::run_estimator;
 use crate::error::CliError;
-use crate::estimators::EstimatorSpec;
-use crate::io::write_atomically;
-use crate::metrics::AxisValues;
-use crate::progress::Progress;
+use crate::estimation::drive::run_estimator;
+use crate::estimation::estimators::EstimatorSpec;
+use crate::estimation::metrics::AxisValues;
+use crate::io::progress::Progress;
+use crate::io::{check_distinct, write_atomically};
 use crate::scenario::LoadedConfig;
 
 /// One flight's scores over its runs: per estimator, per run, the RMSE per axis, deg.
@@ -43,6 +44,9 @@ pub fn run(args: &FamilyArgs) -> Result<(), CliError> {
     }
     let configs: Vec<LoadedConfig> =
         family.flights.iter().map(FamilyFlight::load).collect::<Result<_, _>>()?;
+    let out = args.out.clone().unwrap_or_else(|| config::default_out(&args.family));
+    let summary_path = out.join("summary.json");
+    check_outputs(args, &family, &configs, &out, &summary_path)?;
     let labels: Vec<String> = specs.iter().map(EstimatorSpec::label).collect();
     let jobs: Vec<(usize, u32)> = (0..configs.len()).flat_map(|f| (0..runs).map(move |r| (f, r))).collect();
     println!(
@@ -76,18 +80,34 @@ pub fn run(args: &FamilyArgs) -> Result<(), CliError> {
         .collect();
     let aggregates = aggregates(&results, &labels);
     print!("{}", report::table(&results, &labels, &aggregates));
-    let out = args.out.clone().unwrap_or_else(|| config::default_out(&args.family));
     std::fs::create_dir_all(&out)
         .map_err(|e| CliError::new(format!("{}: cannot create the output directory: {e}", out.display())))?;
     let wall_s = started.elapsed().as_secs_f64();
     let summary = report::summary_json(&args.family, runs, &labels, &results, &aggregates, wall_s);
-    let path = out.join("summary.json");
+    let path = summary_path;
     write_atomically(&path, |w| {
         serde_json::to_writer_pretty(&mut *w, &summary).map_err(std::io::Error::other)?;
         w.write_all(b"\n")
     })?;
     println!("summary in {}; {wall_s:.1} s wall", path.display());
     Ok(())
+}
+
+/// Refuses an output (the `--out` directory or its summary.json) that is one of the inputs: the
+/// family file, `--config`, a flight's run config or its flight plan.
+fn check_outputs(
+    args: &FamilyArgs,
+    family: &FamilyFile,
+    configs: &[LoadedConfig],
+    out: &Path,
+    summary: &Path,
+) -> Result<(), CliError> {
+    let plans: Vec<PathBuf> = configs.iter().filter_map(LoadedConfig::plan_path).collect();
+    let mut inputs: Vec<(&str, &Path)> = vec![("FAMILY", args.family.as_path())];
+    inputs.extend(args.config.as_deref().map(|c| ("--config", c)));
+    inputs.extend(family.flights.iter().map(|f| ("a flight's config", f.config.as_path())));
+    inputs.extend(plans.iter().map(|p| ("a flight's [flight] plan", p.as_path())));
+    check_distinct(&inputs, &[("--out", out), ("--out's summary.json", summary)])
 }
 
 /// Flies run `index` of one flight and scores every spec on it (total RMSE over the whole run,

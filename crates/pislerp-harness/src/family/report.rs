@@ -8,7 +8,7 @@ use std::path::Path;
 use serde_json::{Value, json};
 
 use super::config::{FamilyFlight, Half};
-use crate::metrics::AxisValues;
+use crate::estimation::metrics::AxisValues;
 
 /// One flight's figures.
 #[derive(Debug, Clone, PartialEq)]

@@ -19,8 +19,8 @@ use super::resample::Readings;
 use super::sensor_log::{ImuSample, SensorLog};
 use crate::error::CliError;
 use crate::io::read_toml;
-use crate::reference::{FieldConfig, reference_field};
-use crate::stream::StreamRow;
+use crate::io::stream::StreamRow;
+use crate::scenario::reference::{FieldConfig, reference_field};
 
 const FRD: [BodyDirection; 3] = [BodyDirection::Forward, BodyDirection::Right, BodyDirection::Down];
 

@@ -7,20 +7,20 @@
 //! - [`sensor_log`]: the sensors at their own times, assembled onto the IMU's rows by the
 //!   staleness rules of [`resample`].
 
-pub mod axes;
-pub mod csv_map;
-pub mod mag_scale;
-pub mod resample;
+pub(crate) mod axes;
+pub(crate) mod csv_map;
+pub(crate) mod mag_scale;
+pub(crate) mod resample;
 pub mod sensor_log;
 pub mod ulog;
 
 use std::path::Path;
 
 use crate::cli::ImportCommand;
-use crate::drive::nominal_dt_s;
 use crate::error::CliError;
+use crate::estimation::drive::nominal_dt_s;
+use crate::io::stream::{StreamRow, write_stream};
 use crate::io::write_atomically;
-use crate::stream::{StreamRow, write_stream};
 use sensor_log::Window;
 
 /// Runs `pislerp import ulog` or `pislerp import csv`.

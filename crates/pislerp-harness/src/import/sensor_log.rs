@@ -6,7 +6,7 @@ use glam::{DQuat, DVec3};
 
 use super::resample::{Readings, events_onto, held_onto, interpolated_onto, slerped_onto};
 use crate::error::CliError;
-use crate::stream::StreamRow;
+use crate::io::stream::StreamRow;
 
 /// How long an airspeed reading is held on the IMU rows after its sample time, s.
 pub const AIRSPEED_MAX_AGE_S: f64 = 0.5;

@@ -11,14 +11,23 @@
 //! - [`json`]: summaries written atomically, refused if a NaN would reach them.
 //! - [`text_file`]: reading a text input (TOML configs) within its size limit, and TOML errors
 //!   folded into one line naming the file.
+//! - [`stream`]: the sensor-stream CSV every command reads or writes: columns by name, errors
+//!   naming line and column.
+//! - [`csv_numbers`]: the digits of the CSV numbers (compact per column class, or full).
+//! - [`table`]: the printed tables (blocks of columns, widths from the longest cell).
+//! - [`progress`]: the progress bar on standard error.
 
-pub mod atomic;
-pub mod json;
-pub mod limits;
-pub mod same_file;
-pub mod text_file;
+pub(crate) mod atomic;
+pub(crate) mod csv_numbers;
+pub(crate) mod json;
+pub(crate) mod limits;
+pub(crate) mod progress;
+pub(crate) mod same_file;
+pub mod stream;
+pub(crate) mod table;
+pub(crate) mod text_file;
 
-pub use atomic::{OutputFile, clean_leftover_temps, replace_atomically, write_atomically};
-pub use json::write_json;
-pub use same_file::check_distinct;
-pub use text_file::{one_line, read_toml};
+pub(crate) use atomic::{OutputFile, clean_leftover_temps, replace_atomically, write_atomically};
+pub(crate) use json::write_json;
+pub(crate) use same_file::check_distinct;
+pub(crate) use text_file::{one_line, read_toml};

@@ -14,8 +14,8 @@ use pislerp_igrf::{CachedField, GeodeticPoint, parse_date};
 use serde::Deserialize;
 
 use crate::error::CliError;
+use crate::io::stream::StreamRow;
 use crate::scenario::geomagnetic_model;
-use crate::stream::StreamRow;
 
 /// The `[field]` table of an estimate config: where and when, for a stream without positions.
 #[derive(Debug, Clone, Deserialize)]

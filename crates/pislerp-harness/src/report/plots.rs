@@ -12,17 +12,17 @@ use plotters::prelude::*;
 use plotters::style::{FontStyle, register_font};
 use rayon::prelude::*;
 
-use crate::drive::EstimatorRun;
 use crate::error::CliError;
+use crate::estimation::drive::EstimatorRun;
+use crate::estimation::metrics::AttitudeError;
+use crate::estimation::scoring::Scored;
 use crate::io::replace_atomically;
-use crate::metrics::AttitudeError;
+use crate::io::stream::StreamRow;
 use crate::scenario::Scenario;
-use crate::scoring::Scored;
-use crate::stream::StreamRow;
 
 /// DejaVu Sans (Bitstream Vera licence, `assets/DejaVuSans-LICENSE.txt`), embedded so plots have
 /// text on machines without system fonts.
-pub(crate) const FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+pub(crate) const FONT: &[u8] = include_bytes!("../../assets/DejaVuSans.ttf");
 
 const WIDTH: u32 = 1200;
 const HEIGHT: u32 = 500;

@@ -8,26 +8,17 @@ use glam::DQuat;
 use pislerp_quat::{canonical, to_euler_zyx};
 use serde::Serialize;
 
-use crate::csv_numbers::{ColumnClass, NumberWriter, Precision};
-use crate::drive::EstimatorRun;
 use crate::error::CliError;
+use crate::estimation::drive::EstimatorRun;
+use crate::estimation::metrics::{AttitudeError, AxisValues};
+use crate::io::csv_numbers::{ColumnClass, NumberWriter, Precision};
+use crate::io::stream::StreamRow;
 use crate::io::{OutputFile, write_json};
-use crate::metrics::{AttitudeError, AxisValues, attitude_error};
-use crate::stream::StreamRow;
 
-/// The estimate CSV: `t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg` and, when every row has truth,
-/// `err_roll_deg,err_pitch_deg,err_yaw_deg,err_total_deg`. Quaternions with `w >= 0`; numbers in
-/// the compact form of [`crate::csv_numbers`].
-pub fn write_estimates(out: &mut dyn Write, rows: &[StreamRow], estimates: &[DQuat]) -> std::io::Result<()> {
-    let errors: Vec<AttitudeError> = match rows.iter().map(|r| r.truth).collect::<Option<Vec<DQuat>>>() {
-        Some(truth) => estimates.iter().zip(truth).map(|(q, t)| attitude_error(*q, t)).collect(),
-        None => Vec::new(),
-    };
-    write_estimates_at(out, rows, estimates, &errors, Precision::Compact)
-}
-
-/// The estimate CSV of [`write_estimates`] from the errors already known (`errors[i]` of row `i`;
-/// the error columns are written when there is one for every row), the numbers at `precision`.
+/// The estimate CSV: `t_s,qw,qx,qy,qz,roll_deg,pitch_deg,yaw_deg` and, when there is an error
+/// for every row (`errors[i]` of row `i`, already computed),
+/// `err_roll_deg,err_pitch_deg,err_yaw_deg,err_total_deg`. Quaternions with `w >= 0`; numbers at `precision`
+/// ([`crate::io::csv_numbers`]).
 pub fn write_estimates_at(
     out: &mut dyn Write,
     rows: &[StreamRow],

@@ -6,14 +6,14 @@ use pislerp_estimator::Initialisation;
 use rayon::prelude::*;
 
 use crate::cli::RunArgs;
-use crate::drive::{EstimatorRun, run_estimator, unusable_airspeed_rows};
 use crate::error::CliError;
+use crate::estimation::drive::{EstimatorRun, run_estimator, unusable_airspeed_rows};
+use crate::io::progress::Progress;
 use crate::io::{OutputFile, check_distinct, clean_leftover_temps, write_atomically};
-use crate::output::{Summary, write_estimates_at};
-use crate::plots::PLOT_FILES;
-use crate::progress::Progress;
+use crate::report::error_table::error_table;
+use crate::report::output::{Summary, write_estimates_at};
+use crate::report::plots::PLOT_FILES;
 use crate::scenario::{EstimatesCsv, LoadedConfig, Scenario, load_config};
-use crate::table::{Align, Table};
 
 /// One Monte Carlo run: its scenario and every estimator's result.
 struct RunResult {
@@ -71,7 +71,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let labels: Vec<String> = cfg.config.estimators.iter().map(|spec| spec.label()).collect();
     let with_csv: Vec<usize> = match o.estimates_csv {
         EstimatesCsv::All => (0..labels.len()).collect(),
-        EstimatesCsv::Plotted => crate::plots::plotted_labels(&labels),
+        EstimatesCsv::Plotted => crate::report::plots::plotted_labels(&labels),
         EstimatesCsv::None => Vec::new(),
     };
     let csv_names: Vec<String> = with_csv.iter().map(|&k| format!("estimates_{}.csv", labels[k])).collect();
@@ -121,7 +121,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
             }) as Box<dyn Fn() -> Result<(), CliError> + Send + Sync>
         })
         .chain(o.plots.then(|| {
-            Box::new(|| crate::plots::write_all(out, &first.scenario, &first.runs))
+            Box::new(|| crate::report::plots::write_all(out, &first.scenario, &first.runs))
                 as Box<dyn Fn() -> Result<(), CliError> + Send + Sync>
         }))
         .collect();
@@ -184,54 +184,5 @@ fn print_table(cfg: &LoadedConfig, r: &RunResult, n_runs: u32) {
     print!("{}", error_table(&r.runs));
     if n_runs > 1 {
         println!("(table: run 0; summary.json also has rmse_deg_mean and rmse_deg_std over all runs)");
-    }
-}
-
-/// The table of errors of estimator runs (those with truth): RMSE and largest error per axis,
-/// rejected samples and time per step, columns as wide as the longest label.
-pub fn error_table(runs: &[EstimatorRun]) -> String {
-    let axes =
-        [("roll", Align::Right), ("pitch", Align::Right), ("yaw", Align::Right), ("total", Align::Right)];
-    let mut t = Table::new()
-        .block("", &[("estimator", Align::Left)])
-        .block("RMSE (deg)", &axes)
-        .block("max |error| (deg)", &axes)
-        .block("", &[("rejected", Align::Right), ("ns/step", Align::Right)]);
-    for run in runs {
-        let Some(st) = run.stats else { continue };
-        let (e, m) = (st.rmse(), st.max_abs());
-        let mut cells = vec![run.label.clone()];
-        cells.extend(
-            [e.roll, e.pitch, e.yaw, e.total, m.roll, m.pitch, m.yaw, m.total].map(|x| format!("{x:.3}")),
-        );
-        cells.extend([run.rejected_samples.to_string(), format!("{:.1}", run.ns_per_step)]);
-        t.row(cells);
-    }
-    t.render()
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::metrics::{AttitudeError, ErrorStats};
-    use crate::table::{LONG_LABEL, assert_aligned};
-
-    #[test]
-    fn the_error_table_lines_up_with_a_40_character_label() {
-        let mut stats = ErrorStats::default();
-        stats.add(&AttitudeError { roll_deg: 1.0, pitch_deg: -20.0, yaw_deg: 170.0, total_deg: 171.0 });
-        let run = |label: &str| EstimatorRun {
-            label: label.into(),
-            estimates: Vec::new(),
-            stats: Some(stats),
-            errors: Vec::new(),
-            rejected_samples: 12,
-            acc_rejected_samples: 0,
-            mag_rejected_samples: 0,
-            ns_per_step: 1234.5,
-        };
-        let text = error_table(&[run("gyro-only"), run(LONG_LABEL), run("pi-slerp")]);
-        assert_aligned(&text, 0);
-        assert!(text.lines().nth(3).unwrap().starts_with(LONG_LABEL), "{text}");
     }
 }

@@ -2,7 +2,7 @@
 //! their means, and the choice of the best common parameter set. Shared by the sweep command and
 //! its heat map.
 
-use crate::broad_cmd::Groups;
+use crate::broad_data::trials::Groups;
 
 /// The whole grid's scores.
 #[derive(Debug, Clone, PartialEq)]

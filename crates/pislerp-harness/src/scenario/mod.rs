@@ -3,6 +3,11 @@
 //!
 //! The default config, `configs/paper.toml`, is embedded in the binary: the paper's experiment
 //! runs with no files.
+//!
+//! [`reference`]: the reference field of a recorded stream (`pislerp estimate`, `pislerp import
+//! csv`), from the same geomagnetic model.
+
+pub(crate) mod reference;
 
 use std::path::{Path, PathBuf};
 
@@ -13,14 +18,14 @@ use pislerp_sensors::{SensorsSection, TrueSensors};
 use serde::Deserialize;
 
 use crate::error::CliError;
-use crate::estimators::EstimatorSpec;
+use crate::estimation::estimators::EstimatorSpec;
 use crate::io::limits::{MAX_MONTE_CARLO_RUNS, check_flight_samples};
 use crate::io::one_line;
+use crate::io::stream::StreamRow;
 use crate::io::text_file::read_text;
-use crate::stream::StreamRow;
 
 /// The built-in default: the paper's setup.
-pub const DEFAULT_CONFIG: &str = include_str!("../../../configs/paper.toml");
+pub const DEFAULT_CONFIG: &str = include_str!("../../../../configs/paper.toml");
 
 /// A whole run config.
 #[derive(Debug, Clone, Deserialize)]

@@ -1,5 +1,5 @@
 //! `pislerp sweep GRID.toml [--out DIR] [--max-runs N] [--broad DIR]`: every parameter set of a
-//! grid ([`crate::sweep_grid`]) scored on every trial and flight of its data set, and the best
+//! grid ([`grid`]) scored on every trial and flight of its data set, and the best
 //! common parameter set.
 //!
 //! Scores, deg: a BROAD trial's is BROAD's total RMSE over movement samples, exactly as
@@ -16,7 +16,14 @@
 //! terminal). Outputs, each written atomically into DIR: `summary.json` (the grid, the data, the
 //! best set with its per-trial and per-group scores, and `files`: the other two with their sizes;
 //! written last), `grid.csv` (one row per parameter set) and
-//! `heatmap.png` ([`crate::sweep_plot`]).
+//! `heatmap.png` ([`plot`]).
+//!
+//! Parts: [`grid`] (the grid file: axes, Cartesian product, checks), [`result`] (scores and the
+//! best set), [`plot`] (the heat map).
+
+pub mod grid;
+pub(crate) mod plot;
+pub(crate) mod result;
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -28,20 +35,20 @@ use pislerp_estimator::Initialisation;
 use rayon::prelude::*;
 use serde_json::{Value, json};
 
-use crate::broad_cmd::{Groups, read_groups, trial_files};
-use crate::broad_reader::read_trial;
-use crate::broad_score::score;
+use crate::broad_data::reader::read_trial;
+use crate::broad_data::score::score;
+use crate::broad_data::trials::{Groups, read_groups, trial_files};
 use crate::cli::SweepArgs;
-use crate::drive::run_estimator;
 use crate::error::CliError;
-use crate::estimators::EstimatorSpec;
+use crate::estimation::drive::run_estimator;
+use crate::estimation::estimators::EstimatorSpec;
 use crate::io::limits::MAX_SWEEP_RUNS;
+use crate::io::progress::Progress;
+use crate::io::table::{Align, Table};
 use crate::io::{OutputFile, check_distinct, clean_leftover_temps, replace_atomically, write_atomically};
-use crate::progress::Progress;
 use crate::scenario::{LoadedConfig, load_config};
-use crate::sweep_grid::{Grid, value_text};
-pub use crate::sweep_result::{SweepResult, best_index};
-use crate::table::{Align, Table};
+use crate::sweep::grid::{Grid, value_text};
+use crate::sweep::result::SweepResult;
 
 /// Most estimator runs (parameter sets x trials and flights) without an explicit `--max-runs`.
 pub const DEFAULT_MAX_RUNS: u64 = 1000;
@@ -130,9 +137,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
     let result = result?;
     let best = result.best();
     write_atomically(&out.join("grid.csv"), |w| write_csv(w, &grid, &result))?;
-    replace_atomically(&out.join("heatmap.png"), |tmp| {
-        crate::sweep_plot::write_heatmap(tmp, &grid, &result)
-    })?;
+    replace_atomically(&out.join("heatmap.png"), |tmp| plot::write_heatmap(tmp, &grid, &result))?;
     let mut summary = summary_json(&grid, &result, best, runs);
     // Written last, listing the files of this sweep (a reader can tell an interrupted one).
     let files = ["grid.csv", "heatmap.png"]
@@ -408,6 +413,7 @@ fn report(grid: &Grid, result: &SweepResult, best: Option<usize>) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::sweep::result::best_index;
 
     fn tiny() -> (Grid, SweepResult) {
         let grid = Grid::parse(
@@ -474,9 +480,9 @@ mod tests {
     #[test]
     fn the_report_table_lines_up_with_a_40_character_group() {
         let (g, mut r) = tiny();
-        r.groups[0].0 = crate::table::LONG_LABEL.into();
+        r.groups[0].0 = crate::io::table::LONG_LABEL.into();
         let text = report(&g, &r, r.best());
-        crate::table::assert_aligned(&text, 1);
-        assert!(text.lines().nth(1).unwrap().contains(crate::table::LONG_LABEL), "{text}");
+        crate::io::table::assert_aligned(&text, 1);
+        assert!(text.lines().nth(1).unwrap().contains(crate::io::table::LONG_LABEL), "{text}");
     }
 }

@@ -29,7 +29,7 @@ use serde::Deserialize;
 use toml::de::{DeTable, DeValue};
 
 use crate::error::CliError;
-use crate::estimators::EstimatorSpec;
+use crate::estimation::estimators::EstimatorSpec;
 use crate::io::one_line;
 
 /// Most values one `{start, stop, step}` range may expand to (a typo guard).
@@ -466,7 +466,7 @@ mod tests {
         assert_eq!((g.kind.as_str(), g.label(), g.len()), ("pi-slerp", "pi-slerp-paper".to_string(), 4));
         assert_eq!(g.describe(1), "rest = true, construction = field-first");
         let EstimatorSpec::PiSlerp(s) = g.spec(3).unwrap() else { panic!() };
-        assert_eq!((s.preset, s.rest), (Some(crate::estimators::Preset::Paper), Some(false)));
+        assert_eq!((s.preset, s.rest), (Some(crate::estimation::estimators::Preset::Paper), Some(false)));
     }
 
     #[test]

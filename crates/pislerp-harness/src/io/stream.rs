@@ -16,8 +16,8 @@ use std::path::Path;
 
 use glam::{DQuat, DVec3};
 
-use crate::csv_numbers::{ColumnClass, NumberWriter, Precision};
 use crate::error::CliError;
+use crate::io::csv_numbers::{ColumnClass, NumberWriter, Precision};
 use crate::io::limits::{MAX_DATA_INPUT_BYTES, MAX_STREAM_SAMPLES, check_input_file};
 
 /// How far a truth quaternion's norm may be from 1 (files hold at least 6 significant digits).
@@ -287,7 +287,7 @@ pub fn read_stream_file(path: &Path, skip_bad_rows: bool) -> Result<Stream, CliE
 
 /// Writes a stream as CSV with every column group that any row carries (a row without a value
 /// of a group leaves its fields empty, read back as "no reading at this row"), the numbers in the
-/// compact form of [`crate::csv_numbers`].
+/// compact form of [`crate::io::csv_numbers`].
 pub fn write_stream(rows: &[StreamRow], out: impl Write) -> std::io::Result<()> {
     write_stream_at(rows, out, Precision::Compact)
 }

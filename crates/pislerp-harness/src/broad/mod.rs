@@ -1,6 +1,6 @@
 //! `pislerp broad DIR [--estimator NAME ...] [--config FILE.toml] --out FILE.json`: every BROAD
 //! trial (`*.mat`, sorted by name) in DIR, every chosen estimator, scored as BROAD defines it
-//! ([`crate::broad_score`]).
+//! ([`crate::broad_data::score`]).
 //!
 //! Each estimator starts from the first accelerometer and magnetometer sample
 //! ([`Initialisation::FirstSample`]) with no reference field (the estimators build their own from
@@ -14,22 +14,23 @@
 //! madgwick.
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use glam::DQuat;
 use pislerp_estimator::Initialisation;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::broad_reader::{BroadTrial, read_trial};
-use crate::broad_score::{BroadScore, score};
+use crate::broad_data::reader::{BroadTrial, read_trial};
+use crate::broad_data::score::{BroadScore, score};
+use crate::broad_data::trials::{Groups, read_groups, trial_files};
 use crate::cli::BroadArgs;
-use crate::drive::run_estimator;
 use crate::error::CliError;
-use crate::estimators::EstimatorSpec;
+use crate::estimation::drive::run_estimator;
+use crate::estimation::estimators::EstimatorSpec;
+use crate::io::table::{Align, Table};
 use crate::io::{check_distinct, read_toml, write_json};
 use crate::scenario::check_labels;
-use crate::table::{Align, Table};
 
 /// The estimators scored when neither `--estimator` nor `--config` chooses.
 pub const DEFAULT_ESTIMATORS: [&str; 5] = ["gyro-only", "pi-slerp", "pi-slerp-paper", "mahony", "madgwick"];
@@ -99,23 +100,6 @@ pub struct BroadSummary {
     pub estimators: serde_json::Map<String, serde_json::Value>,
 }
 
-/// BROAD's `trials.json`: groups, and the groups of each trial.
-#[derive(Debug, Deserialize)]
-struct TrialsJson {
-    groups: Vec<GroupInfo>,
-    trials: BTreeMap<String, TrialInfo>,
-}
-
-#[derive(Debug, Deserialize)]
-struct GroupInfo {
-    name: String,
-}
-
-#[derive(Debug, Deserialize)]
-struct TrialInfo {
-    groups: Vec<String>,
-}
-
 /// The estimators `args` chooses.
 pub fn chosen_estimators(args: &BroadArgs) -> Result<Vec<EstimatorSpec>, CliError> {
     let configured = match &args.config {
@@ -145,21 +129,6 @@ pub fn chosen_estimators(args: &BroadArgs) -> Result<Vec<EstimatorSpec>, CliErro
             None => EstimatorSpec::by_name(name),
         })
         .collect()
-}
-
-/// The `.mat` files of `dir`, sorted by name.
-pub fn trial_files(dir: &Path) -> Result<Vec<PathBuf>, CliError> {
-    let entries = std::fs::read_dir(dir)
-        .map_err(|e| CliError::new(format!("{}: cannot read directory: {e}", dir.display())))?;
-    let mut files: Vec<PathBuf> = entries
-        .filter_map(|e| e.ok().map(|e| e.path()))
-        .filter(|p| p.is_file() && p.extension().is_some_and(|x| x == "mat"))
-        .collect();
-    files.sort();
-    if files.is_empty() {
-        return Err(CliError::new(format!("{}: no .mat trial in this directory", dir.display())));
-    }
-    Ok(files)
 }
 
 /// Runs every spec over one trial (in parallel) and scores it. A `pi-slerp` spec without a
@@ -195,7 +164,12 @@ pub fn run(args: &BroadArgs) -> Result<(), CliError> {
         let scores = score_trial(&specs, &trial)?;
         samples += trial.rows.len() as u64;
         missing += scores.first().map_or(0, |s| s.missing_truth_samples);
-        eprintln!("pislerp: broad: {} ({} samples) done", trial.name, trial.rows.len());
+        eprintln!(
+            "pislerp: broad: {} ({} samples at {:.1} Hz) done",
+            trial.name,
+            trial.rows.len(),
+            trial.sampling_rate_hz
+        );
         per_trial.push((trial.name, scores));
     }
     let mut estimators = serde_json::Map::new();
@@ -213,27 +187,6 @@ pub fn run(args: &BroadArgs) -> Result<(), CliError> {
     write_json(&args.out, &summary)?;
     print!("{}", table(&labels, &per_trial, &summaries, &groups));
     Ok(())
-}
-
-/// Groups (in `trials.json` order) -> their trials, empty without `trials.json`.
-pub type Groups = Vec<(String, Vec<String>)>;
-
-/// BROAD's `trials.json` in `dir` as groups and their trials (empty when there is none).
-pub fn read_groups(dir: &Path) -> Result<Groups, CliError> {
-    let path = dir.join("trials.json");
-    let Ok(text) = std::fs::read_to_string(&path) else {
-        return Ok(Vec::new());
-    };
-    let t: TrialsJson = serde_json::from_str(&text)
-        .map_err(|e| CliError::new(format!("{}: not BROAD's trials.json: {e}", path.display())))?;
-    Ok(t.groups
-        .into_iter()
-        .map(|g| {
-            let members =
-                t.trials.iter().filter(|(_, i)| i.groups.contains(&g.name)).map(|(n, _)| n.clone()).collect();
-            (g.name, members)
-        })
-        .collect())
 }
 
 fn group_means(groups: &Groups, trials: &BTreeMap<String, BroadFigures>) -> BTreeMap<String, BroadFigures> {
@@ -281,7 +234,7 @@ fn table(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::table::{LONG_LABEL, assert_aligned};
+    use crate::io::table::{LONG_LABEL, assert_aligned};
 
     #[test]
     fn the_table_lines_up_with_40_character_labels() {

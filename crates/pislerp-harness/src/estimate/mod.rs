@@ -4,15 +4,15 @@ use pislerp_estimator::Initialisation;
 use serde::Deserialize;
 
 use crate::cli::EstimateArgs;
-use crate::drive::{run_estimator, unusable_airspeed_rows};
 use crate::error::CliError;
-use crate::estimators::EstimatorSpec;
+use crate::estimation::drive::{run_estimator, unusable_airspeed_rows};
+use crate::estimation::estimators::EstimatorSpec;
+use crate::estimation::scoring::{TimeWindow, score};
+use crate::io::stream::read_stream_file;
 use crate::io::{OutputFile, check_distinct, one_line, read_toml, write_atomically};
-use crate::output::{Summary, write_estimates_at};
-use crate::reference::{FieldConfig, reference_field};
-use crate::run_cmd::error_table;
-use crate::scoring::{TimeWindow, score};
-use crate::stream::read_stream_file;
+use crate::report::error_table::error_table;
+use crate::report::output::{Summary, write_estimates_at};
+use crate::scenario::reference::{FieldConfig, reference_field};
 
 /// The `--config` file of `pislerp estimate`: the estimator's parameters as one `[estimator]`
 /// table (the keys of an `[[estimators]]` entry of a run config, `name` optional) and, for a
@@ -140,7 +140,7 @@ pub fn run(args: &EstimateArgs) -> Result<(), CliError> {
     if let (Some(dir), Some(s)) = (&args.plots, &scored) {
         std::fs::create_dir_all(dir)
             .map_err(|e| CliError::new(format!("{}: cannot create: {e}", dir.display())))?;
-        crate::plots::write_error_plots(dir, &stream.rows, &[(run.label.as_str(), s)])?;
+        crate::report::plots::write_error_plots(dir, &stream.rows, &[(run.label.as_str(), s)])?;
     } else if let Some(dir) = &args.plots {
         return Err(CliError::new(format!(
             "{}: --plots {}: the stream has no true_q* or ref_q* columns to plot errors against",
@@ -158,7 +158,7 @@ pub fn run(args: &EstimateArgs) -> Result<(), CliError> {
                 String::new()
             };
             let against = match s.kind {
-                crate::scoring::ReferenceKind::Truth => String::new(),
+                crate::estimation::scoring::ReferenceKind::Truth => String::new(),
                 kind => format!(" {}", kind.against()),
             };
             println!(

@@ -4,8 +4,8 @@
 
 use glam::DQuat;
 
-use crate::metrics::{AttitudeError, ErrorStats, attitude_error};
-use crate::stream::StreamRow;
+use crate::estimation::metrics::{AttitudeError, ErrorStats, attitude_error};
+use crate::io::stream::StreamRow;
 
 /// Which attitude the errors are against.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -22,7 +22,7 @@ use pislerp_quat::{canonical, flu_to_frd, ned_frd_from_enu_flu};
 
 use crate::error::CliError;
 use crate::io::limits::{MAX_DATA_INPUT_BYTES, MAX_STREAM_SAMPLES, check_input_file};
-use crate::stream::StreamRow;
+use crate::io::stream::StreamRow;
 
 /// The highest sampling rate accepted, Hz (BROAD records at 286 Hz; an IMU at 100 kHz is already
 /// far beyond any attitude estimation).
@@ -216,7 +216,7 @@ fn sampling_rate(mat: &MatFile, file: &str) -> Result<f64, CliError> {
         }
         NumericData::Double { real, imag: None } if real.len() == 1 => Err(CliError::new(format!(
             "{file}: variable `sampling_rate`: expected a rate in (0, {MAX_SAMPLING_RATE_HZ}] Hz, got {}",
-            real[0]
+            short_number(real[0])
         ))),
         _ => Err(CliError::new(format!(
             "{file}: variable `sampling_rate`: expected one value in (0, {MAX_SAMPLING_RATE_HZ}] Hz"
@@ -224,12 +224,18 @@ fn sampling_rate(mat: &MatFile, file: &str) -> Result<f64, CliError> {
     }
 }
 
+/// `x` as a short text: plain when it is of an everyday size, in exponent form otherwise (so
+/// 1e300 is not written out as 301 digits).
+fn short_number(x: f64) -> String {
+    if x == 0.0 || (x.abs() >= 1e-6 && x.abs() < 1e9) { format!("{x}") } else { format!("{x:e}") }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     const EXCERPT: &[u8] =
-        include_bytes!("../../../fixtures/broad_excerpt/01_undisturbed_slow_rotation_A_excerpt.mat");
+        include_bytes!("../../../../fixtures/broad_excerpt/01_undisturbed_slow_rotation_A_excerpt.mat");
 
     #[test]
     fn excerpt_reads_in_our_conventions() {
@@ -257,7 +263,7 @@ mod tests {
         assert!(e.message.starts_with("cut.mat: not a readable MATLAB v5 .mat file"), "{e}");
         let e = parse_trial(b"hello", "x", "tiny.mat").unwrap_err();
         assert!(e.message.starts_with("tiny.mat:"), "{e}");
-        let foreign = include_bytes!("../../../fixtures/broad_excerpt/foreign.mat");
+        let foreign = include_bytes!("../../../../fixtures/broad_excerpt/foreign.mat");
         let e = parse_trial(foreign, "x", "foreign.mat").unwrap_err();
         assert!(e.message.contains("foreign.mat: variable `imu_gyr`"), "{e}");
     }

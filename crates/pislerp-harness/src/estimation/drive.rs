@@ -7,9 +7,9 @@ use glam::{DQuat, DVec3};
 use pislerp_estimator::{Initialisation, Sample};
 
 use crate::error::CliError;
-use crate::estimators::EstimatorSpec;
-use crate::metrics::{AttitudeError, ErrorStats, attitude_error};
-use crate::stream::StreamRow;
+use crate::estimation::estimators::EstimatorSpec;
+use crate::estimation::metrics::{AttitudeError, ErrorStats, attitude_error};
+use crate::io::stream::StreamRow;
 
 /// The result of one estimator over one stream.
 #[derive(Debug, Clone)]

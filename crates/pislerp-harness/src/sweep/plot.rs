@@ -14,8 +14,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use plotters::style::{FontStyle, register_font};
 
 use crate::error::CliError;
-use crate::sweep_grid::{Grid, value_text};
-use crate::sweep_result::SweepResult;
+use crate::sweep::grid::{Grid, value_text};
+use crate::sweep::result::SweepResult;
 
 const WIDTH: u32 = 1100;
 const HEIGHT: u32 = 720;
@@ -61,7 +61,7 @@ fn plot_error(e: impl std::fmt::Display, path: &Path) -> CliError {
 /// Writes the heat map of `result` to `path`.
 pub fn write_heatmap(path: &Path, grid: &Grid, result: &SweepResult) -> Result<(), CliError> {
     // Registering twice is harmless; failure means no text.
-    let _ = register_font("sans-serif", FontStyle::Normal, crate::plots::FONT);
+    let _ = register_font("sans-serif", FontStyle::Normal, crate::report::plots::FONT);
     let e = |err| plot_error(err, path);
     let cells = heatmap_cells(grid, result);
     let (nx, ny) = (cells[0].len(), cells.len());

@@ -2,9 +2,9 @@
 
 use crate::cli::SimulateArgs;
 use crate::error::CliError;
+use crate::io::stream::write_stream_at;
 use crate::io::{check_distinct, write_atomically};
 use crate::scenario::load_config;
-use crate::stream::write_stream_at;
 
 /// Runs the command.
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
