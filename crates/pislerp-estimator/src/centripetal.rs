@@ -8,6 +8,7 @@
 use pislerp_quat::Vector3;
 
 /// Which air-relative velocity the correction uses.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(rename_all = "kebab-case"))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CentripetalModel {
     /// No correction: the accelerometer is taken for gravity.

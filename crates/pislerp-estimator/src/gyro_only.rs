@@ -10,6 +10,11 @@ use crate::pi_slerp::GyroStep;
 use crate::sample::{Sample, Status};
 
 /// Parameters of [`GyroOnly`].
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GyroOnlyParams {
     /// Propagation formula (default: the paper's small rotations, eq. 5).

@@ -23,6 +23,11 @@ use crate::init::{acc_ref_ned, begin_update, start};
 use crate::sample::{Sample, Status};
 
 /// Parameters of [`Madgwick`].
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MadgwickParams {
     /// Gradient step, rad/s (default 0.08: the best common value on the 12 BROAD trials,

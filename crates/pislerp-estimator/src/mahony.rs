@@ -17,6 +17,11 @@ use crate::init::{acc_ref_ned, begin_update, start};
 use crate::sample::{Sample, Status};
 
 /// Parameters of [`Mahony`].
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(default, deny_unknown_fields)
+)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MahonyParams {
     /// Proportional gain, rad/s per unit direction error, i.e. 1/s (default 0.7: the best common

@@ -31,6 +31,7 @@ use pislerp_quat::{Real, Vector3};
 /// offset `c`; its centre is fitted by exponentially weighted least squares (`Cov(u) c = Cov(u, y)/2`
 /// with `u` the scaled reading and `y = |u|^2`) and used once the readings spread in every
 /// direction and lie on a sphere (the derivation: `pi_slerp/hard_iron.rs`).
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(deny_unknown_fields))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HardIron {
     /// Time constant of the fit's averages, s (default 600). Longer: more readings, slower to

@@ -12,6 +12,11 @@ use crate::input::STANDARD_GRAVITY_M_S2;
 use super::hard_iron::HardIron;
 
 /// How the proportional and integral gains are given.
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(rename_all = "snake_case", deny_unknown_fields)
+)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Gains {
     /// The paper's per-sample gains: `kp` is the SLERP fraction of each step (eqs. 20-23, 29),
@@ -56,6 +61,7 @@ pub enum Gains {
 }
 
 /// Which vector the accelerometer/magnetometer attitude matches exactly (section 4.3).
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(rename_all = "kebab-case"))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Construction {
     /// The paper: the magnetic field first, then gravity about it. Magnetometer errors tilt roll
@@ -67,6 +73,7 @@ pub enum Construction {
 }
 
 /// The gyro propagation formula.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(rename_all = "kebab-case"))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum GyroStep {
     /// The paper's eq. 5: successive small rotations about x, y, z (three `sin_cos`).
@@ -147,6 +154,7 @@ impl GyroStep {
 /// rotated to the earth frame by the predicted attitude) instead of the reference, as VQF's
 /// magnetic disturbance rejection does. Without this a gate that never agrees would leave the
 /// heading to the gyro forever. The construction keeps using the reference's horizontal direction.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(deny_unknown_fields))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MagGate {
     /// Largest accepted `| |m| / |m_ref| - 1 |`, dimensionless (default 0.05, i.e. 5 %; chosen by
@@ -184,6 +192,7 @@ impl Default for MagGate {
 /// the sample the estimator cannot tell cruise from rest: `needs_airspeed` says what it then
 /// does (the fixed-wing set: no rest at all, so a slow turn is never learnt as bias; the
 /// hand-held set: rest from the gyro and accelerometer alone).
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(deny_unknown_fields))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RestDetection {
     /// Largest norm of the interval's mean gyro at rest, deg/s (default 2: above a MEMS gyro's
@@ -245,6 +254,7 @@ impl Default for RestDetection {
 /// Parameters of the PI-SLERP filter. [`Default`] is the improved filter; [`PiSlerpParams::paper`]
 /// the paper-faithful one. All in physical units, independent of the sample rate except the
 /// paper's [`Gains::PerSample`].
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(deny_unknown_fields))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PiSlerpParams {
     /// Gains (default: time constants, `tau_s` 300 s, `bias_tau_s` 600 s, with the rate-dependent
