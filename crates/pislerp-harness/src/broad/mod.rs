@@ -139,7 +139,7 @@ pub fn score_trial(specs: &[EstimatorSpec], trial: &BroadTrial) -> Result<Vec<Br
     specs
         .par_iter()
         .map(|spec| {
-            let run = run_estimator(&spec.for_hand_held(), &trial.rows, &[], Initialisation::FirstSample)
+            let run = run_estimator(&spec.for_hand_held()?, &trial.rows, &[], Initialisation::FirstSample)
                 .map_err(|e| CliError::new(format!("{}: {}", trial.name, e.message)))?;
             Ok(score(&run.estimates, &truth, &trial.movement))
         })

@@ -32,12 +32,7 @@ fn spec_from(args: &EstimateArgs) -> Result<(EstimatorSpec, Option<FieldConfig>)
     let cfg: EstimateConfig = read_toml(path)?;
     let mut table = cfg.estimator;
     let base = EstimatorSpec::by_name(&args.estimator)?;
-    let kind = match base {
-        EstimatorSpec::GyroOnly(_) => "gyro-only",
-        EstimatorSpec::PiSlerp(_) => "pi-slerp",
-        EstimatorSpec::Mahony(_) => "mahony",
-        EstimatorSpec::Madgwick(_) => "madgwick",
-    };
+    let kind = base.kind();
     if let Some(name) = table.get("name").and_then(|v| v.as_str())
         && name != kind
     {

@@ -6,4 +6,5 @@
 pub(crate) mod drive;
 pub(crate) mod estimators;
 pub(crate) mod metrics;
+pub(crate) mod params_table;
 pub(crate) mod scoring;

@@ -30,59 +30,24 @@ use toml::de::{DeTable, DeValue};
 
 use crate::error::CliError;
 use crate::estimation::estimators::EstimatorSpec;
+use crate::estimation::params_table::{field_names, pi_slerp_keys};
 use crate::io::one_line;
+use pislerp_estimator::{GyroOnlyParams, MadgwickParams, MahonyParams};
 
 /// Most values one `{start, stop, step}` range may expand to (a typo guard).
 pub const MAX_RANGE_VALUES: usize = 10_000;
 
-/// The parameters a grid may vary, per estimator kind (every key of the kind's `[[estimators]]`
-/// entry except `name` and `label`). A unit test keeps these lists equal to the keys the
-/// estimator specs accept.
-pub fn valid_parameters(kind: &str) -> &'static [&'static str] {
+/// The parameters a grid may vary, per estimator kind: every key of the kind's `[[estimators]]`
+/// entry except `name` and `label`, read from the estimator crate's parameter types (as the
+/// estimator entries themselves are), so the list cannot drift from the keys an entry accepts.
+pub fn valid_parameters(kind: &str) -> Vec<String> {
+    let names = |fields: &[&str]| fields.iter().map(|f| f.to_string()).collect::<Vec<_>>();
     match kind {
-        "gyro-only" => &["gyro_step", "max_dt_s"],
-        "pi-slerp" => &[
-            "preset",
-            "kp",
-            "ki",
-            "tau_s",
-            "bias_tau_s",
-            "construction",
-            "centripetal",
-            "gyro_step",
-            "acc_gate_min_g",
-            "acc_gate_max_g",
-            "mag_gate",
-            "mag_gate_max_norm_error",
-            "mag_gate_max_dip_error_deg",
-            "mag_gate_max_rejection_s",
-            "alpha_estimation_tau_s",
-            "airspeed_rate_tau_s",
-            "rest",
-            "rest_max_airspeed_m_s",
-            "rest_needs_airspeed",
-            "rest_tau_s",
-            "rest_bias_tau_s",
-            "hard_iron",
-            "hard_iron_window_s",
-            "hard_iron_min_spread",
-            "hard_iron_max_residual",
-            "acc_lowpass_tau_s",
-            "acc_bias_tau_s",
-            "max_bias_deg_s",
-            "heading_tau_s",
-            "rate_gain_ref_deg_s",
-            "error_gain_ref_deg",
-            "error_gain_tau_s",
-            "error_gain_max_rate_deg_s",
-            "mag_bias_tau_s",
-            "max_dt_s",
-            "correction_interval_s",
-            "correction_max_rotation_deg",
-        ],
-        "mahony" => &["kp_per_s", "ki_per_s2", "use_mag"],
-        "madgwick" => &["beta_rad_s", "use_mag"],
-        _ => &[],
+        "gyro-only" => names(field_names::<GyroOnlyParams>()),
+        "pi-slerp" => std::iter::once("preset".to_string()).chain(pi_slerp_keys().iter().cloned()).collect(),
+        "mahony" => names(field_names::<MahonyParams>()),
+        "madgwick" => names(field_names::<MadgwickParams>()),
+        _ => Vec::new(),
     }
 }
 
@@ -211,7 +176,7 @@ impl Grid {
         };
         let valid = valid_parameters(&kind);
         for key in estimator.keys().filter(|k| *k != "name" && *k != "label") {
-            if !valid.contains(&key.as_str()) {
+            if !valid.contains(key) {
                 return Err(err(format!(
                     "[estimator] {key}: not a parameter of `{kind}` (valid: {})",
                     valid.join(", ")
@@ -226,7 +191,7 @@ impl Grid {
         }
         let mut axes = Vec::with_capacity(keys.len());
         for key in keys {
-            if !valid.contains(&key.as_str()) {
+            if !valid.contains(key) {
                 return Err(err(format!(
                     "[grid] {key}: not a parameter of `{kind}` (valid: {})",
                     valid.join(", ")
@@ -446,7 +411,12 @@ mod tests {
         let all: std::collections::BTreeSet<Vec<usize>> = (0..g.len()).map(|k| g.indices(k)).collect();
         assert_eq!(all.len(), 48, "every set once");
         let EstimatorSpec::PiSlerp(s) = g.spec(4).unwrap() else { panic!() };
-        assert_eq!((s.tau_s, s.acc_lowpass_tau_s, s.bias_tau_s), (Some(5.0), Some(1.0), Some(200.0)));
+        let p = toml::Value::try_from(s.params).unwrap();
+        let gains = &p["gains"]["time_constants"];
+        assert_eq!(
+            (gains["tau_s"].as_float(), s.params.acc_lowpass_tau_s, gains["bias_tau_s"].as_float()),
+            (Some(5.0), Some(1.0), Some(200.0))
+        );
     }
 
     #[test]
@@ -466,7 +436,11 @@ mod tests {
         assert_eq!((g.kind.as_str(), g.label(), g.len()), ("pi-slerp", "pi-slerp-paper".to_string(), 4));
         assert_eq!(g.describe(1), "rest = true, construction = field-first");
         let EstimatorSpec::PiSlerp(s) = g.spec(3).unwrap() else { panic!() };
-        assert_eq!((s.preset, s.rest), (Some(crate::estimation::estimators::Preset::Paper), Some(false)));
+        assert_eq!(
+            (s.preset, s.overrides.get("rest")),
+            (Some(crate::estimation::estimators::Preset::Paper), Some(&toml::Value::Boolean(false)))
+        );
+        assert_eq!(s.params.rest, None);
     }
 
     #[test]
@@ -502,7 +476,7 @@ mod tests {
             ),
             (
                 "[data]\n[estimator]\nname = \"madgwick\"\n[grid]\nkp_per_s = [1]\n".into(),
-                "[grid] kp_per_s: not a parameter of `madgwick` (valid: beta_rad_s, use_mag)",
+                "[grid] kp_per_s: not a parameter of `madgwick` (valid: beta_rad_s, use_mag, max_dt_s)",
             ),
             (
                 "[data]\ntrials = [\"a\"]\n[estimator]\nname = \"madgwick\"\n[grid]\nbeta_rad_s = [1]\n"
@@ -519,25 +493,45 @@ mod tests {
         }
     }
 
-    /// The lists of [`valid_parameters`] are exactly the keys each estimator spec accepts (serde's
-    /// unknown-field error lists them), so a key added to or renamed in `estimators.rs` fails here.
+    /// Every key of [`valid_parameters`] is accepted by an estimator entry on its own, and an
+    /// unknown key's error lists them all: the lists are the keys the entries accept.
     #[test]
-    fn valid_parameters_match_the_estimator_specs() {
+    fn valid_parameters_are_the_keys_an_entry_accepts() {
         for kind in ["gyro-only", "pi-slerp", "mahony", "madgwick"] {
-            let e = toml::from_str::<EstimatorSpec>(&format!("name = \"{kind}\"\nzzz_unknown = 1\n"))
-                .unwrap_err();
-            let msg = e.to_string();
-            let expected = msg.split("expected one of").nth(1).unwrap_or_else(|| panic!("{msg}"));
-            let mut accepted: Vec<String> = expected
-                .split(',')
-                .map(|s| s.trim().trim_matches(|c: char| c == '`' || c.is_whitespace()).to_string())
-                .map(|s| s.lines().next().unwrap_or("").trim_end_matches('`').to_string())
-                .filter(|s| s != "label")
-                .collect();
-            accepted.sort();
-            let mut ours: Vec<String> = valid_parameters(kind).iter().map(|s| s.to_string()).collect();
-            ours.sort();
-            assert_eq!(ours, accepted, "{kind}: {msg}");
+            let valid = valid_parameters(kind);
+            assert!(valid.len() >= 2, "{kind}: {valid:?}");
+            for key in &valid {
+                let value = match key.as_str() {
+                    "preset" => toml::Value::String("paper".into()),
+                    "gyro_step" => toml::Value::String("exact".into()),
+                    "construction" => toml::Value::String("field-first".into()),
+                    "centripetal" => toml::Value::String("off".into()),
+                    "use_mag"
+                    | "mag_gate"
+                    | "rest"
+                    | "hard_iron"
+                    | "rest_needs_airspeed"
+                    | "rest_heading_at_rest" => toml::Value::Boolean(true),
+                    "kp" => toml::Value::Float(0.01),
+                    "ki" => toml::Value::Float(1e-6),
+                    "bias_tau_s" => toml::Value::Float(1000.0),
+                    _ => toml::Value::Float(0.5),
+                };
+                let table = toml::Table::from_iter([("name".to_string(), kind.into()), (key.clone(), value)]);
+                if let Err(e) = EstimatorSpec::from_table(table) {
+                    panic!("{kind}: `{key}` refused: {e}");
+                }
+            }
+            let table = toml::Table::from_iter([
+                ("name".to_string(), kind.into()),
+                ("zzz_unknown".to_string(), toml::Value::Integer(1)),
+            ]);
+            let e = EstimatorSpec::from_table(table).unwrap_err();
+            assert!(e.contains("zzz_unknown"), "{e}");
+            let words: Vec<&str> = e.split(|c: char| !(c.is_alphanumeric() || c == '_')).collect();
+            for key in valid.iter().filter(|k| *k != "preset") {
+                assert!(words.contains(&key.as_str()), "{kind}: `{key}` not in {e}");
+            }
         }
     }
 
