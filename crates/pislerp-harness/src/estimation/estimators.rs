@@ -16,8 +16,8 @@ pub use super::params_table::{PAPER_DEFAULT_KI, PAPER_DEFAULT_KP};
 use super::params_table::{flat_params, pi_slerp_params};
 use crate::error::CliError;
 
-/// The estimator kinds a `name` may give.
-pub const KINDS: [&str; 4] = ["gyro-only", "pi-slerp", "mahony", "madgwick"];
+// The estimator kinds a `name` may give: the estimator crate's list.
+use pislerp_estimator::ESTIMATOR_NAMES as KINDS;
 
 /// One configured estimator: its kind (`name`), an optional `label` naming it in outputs (to run
 /// one kind twice with different parameters) and its parameters.
