@@ -12,6 +12,7 @@ use pislerp_quat::Vector3;
 /// acceleration; with the air-relative velocity `v` fixed in the body (steady flight) the gravity
 /// the accelerometer sees is `a' = a - omega x v` (with `PiSlerpParams::airspeed_rate_tau_s`, also
 /// less the acceleration of the airspeed's rate along `v`). Wind changes are not modelled.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(rename_all = "kebab-case"))]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum CentripetalModel {
     /// No correction: the accelerometer is taken for gravity.
