@@ -264,6 +264,12 @@ impl Simulation {
     pub fn expected_samples(&self) -> Option<usize> {
         self.n_samples
     }
+
+    /// Time (s) of the `k`-th sample this iterator yields, `k * (1 / output_rate_hz)`: known
+    /// before flying, so a consumer can take the whole stream's time steps in advance.
+    pub fn sample_time_s(&self, k: usize) -> f64 {
+        k as f64 * self.dt_out_s
+    }
 }
 
 impl Iterator for Simulation {
@@ -275,10 +281,11 @@ impl Iterator for Simulation {
         }
         let k = self.k;
         self.k += 1;
+        let t_s = self.sample_time_s(k);
         match &mut self.inner {
             Inner::Parked(s) => {
                 let mut s = **s;
-                s.t_s = k as f64 * self.dt_out_s;
+                s.t_s = t_s;
                 Some(Ok(s))
             }
             Inner::Flying(f) => {
@@ -290,7 +297,7 @@ impl Iterator for Simulation {
                             return Some(Err(e));
                         }
                     }
-                    f.t_s = k as f64 * f.dt_out_s;
+                    f.t_s = t_s;
                     if f.legs_done && self.n_samples.is_none() {
                         self.done = true;
                     }

@@ -26,6 +26,7 @@ pub mod import;
 pub mod io;
 pub mod metrics;
 pub mod output;
+pub mod pipeline;
 pub mod plots;
 pub mod progress;
 pub mod reference;

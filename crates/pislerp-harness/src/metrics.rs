@@ -4,7 +4,7 @@
 //! (-180, 180] deg. Total error: the rotation angle of `q_est * conj(q_true)`, `2 acos(|w|)`.
 
 use glam::DQuat;
-use pislerp_quat::{angle_between, to_euler_zyx, wrap_angle};
+use pislerp_quat::{EulerZyx, angle_between, to_euler_zyx, wrap_angle};
 use serde::Serialize;
 
 /// Errors of one sample, degrees.
@@ -20,9 +20,30 @@ pub struct AttitudeError {
     pub total_deg: f64,
 }
 
+/// A true attitude with its Euler angles, computed once for every estimator scored against it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrueAttitude {
+    /// The attitude, body -> NED.
+    pub q: DQuat,
+    /// Its Z-Y-X Euler angles, rad.
+    pub euler: EulerZyx<f64>,
+}
+
+impl TrueAttitude {
+    /// `q` and its Euler angles.
+    pub fn of(q: DQuat) -> Self {
+        Self { q, euler: to_euler_zyx(q) }
+    }
+}
+
 /// The error of `q_est` against `q_true`.
 pub fn attitude_error(q_est: DQuat, q_true: DQuat) -> AttitudeError {
-    let (e, t) = (to_euler_zyx(q_est), to_euler_zyx(q_true));
+    attitude_error_against(q_est, &TrueAttitude::of(q_true))
+}
+
+/// [`attitude_error`] against a truth whose angles are known.
+pub fn attitude_error_against(q_est: DQuat, truth: &TrueAttitude) -> AttitudeError {
+    let (e, t, q_true) = (to_euler_zyx(q_est), truth.euler, truth.q);
     AttitudeError {
         roll_deg: wrap_angle(e.roll_rad - t.roll_rad).to_degrees(),
         pitch_deg: wrap_angle(e.pitch_rad - t.pitch_rad).to_degrees(),

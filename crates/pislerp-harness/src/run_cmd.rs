@@ -2,14 +2,14 @@
 
 use std::time::Instant;
 
-use pislerp_estimator::Initialisation;
 use rayon::prelude::*;
 
 use crate::cli::RunArgs;
-use crate::drive::{EstimatorRun, run_estimator, unusable_airspeed_rows};
+use crate::drive::{EstimatorRun, unusable_airspeed_rows};
 use crate::error::CliError;
 use crate::io::{OutputFile, check_distinct, clean_leftover_temps, write_atomically};
 use crate::output::{Summary, write_estimates_at};
+use crate::pipeline::{PipelineRun, run_while_flying};
 use crate::plots::PLOT_FILES;
 use crate::progress::Progress;
 use crate::scenario::{EstimatesCsv, LoadedConfig, Scenario, load_config};
@@ -19,7 +19,7 @@ use crate::table::{Align, Table};
 struct RunResult {
     scenario: Scenario,
     runs: Vec<EstimatorRun>,
-    /// Wall time of the estimators (all, in parallel), s.
+    /// Time of the estimators (all, in parallel, while flying), s.
     estimators_s: f64,
 }
 
@@ -39,27 +39,17 @@ fn run_scored(cfg: &LoadedConfig, index: u32) -> Result<(Option<RunResult>, RunR
 }
 
 fn run_once(cfg: &LoadedConfig, index: u32) -> Result<RunResult, CliError> {
-    let scenario = cfg.scenario(index)?;
-    let init = match cfg.config.run.init.as_str() {
-        "truth" => Initialisation::Given(scenario.truth[0].q_body_to_ned),
-        _ => Initialisation::FirstSample,
-    };
-    let started = Instant::now();
-    let runs = cfg
-        .config
-        .estimators
-        .par_iter()
-        .map(|spec| {
-            let mut run = run_estimator(spec, &scenario.rows, &scenario.mag_ref_ned_nt, init)?;
-            if index > 0 {
-                // Only run 0 is written and plotted; the others give their statistics.
-                run.estimates = Vec::new();
-                run.errors = Vec::new();
-            }
-            Ok(run)
-        })
-        .collect::<Result<Vec<_>, CliError>>()?;
-    Ok(RunResult { scenario, runs, estimators_s: started.elapsed().as_secs_f64() })
+    let init_from_truth = cfg.config.run.init == "truth";
+    let PipelineRun { scenario, mut runs, estimators_s } =
+        run_while_flying(cfg, index, &cfg.config.estimators, init_from_truth)?;
+    if index > 0 {
+        // Only run 0 is written and plotted; the others give their statistics.
+        for run in &mut runs {
+            run.estimates = Vec::new();
+            run.errors = Vec::new();
+        }
+    }
+    Ok(RunResult { scenario, runs, estimators_s })
 }
 
 /// Runs the command.
@@ -134,7 +124,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     print_table(&cfg, first, n_runs);
     let s = &first.scenario;
     println!(
-        "outputs in {}; {:.2} s wall: flight {:.2} s, field ({} evaluations for {} samples) and sensors {:.2} s, estimators {:.2} s (in parallel), CSVs and plots {:.2} s{}",
+        "outputs in {}; {:.2} s wall: flight {:.2} s, field ({} evaluations for {} samples) and sensors {:.2} s, estimators {:.2} s (in parallel, while flying), CSVs and plots {:.2} s{}",
         out.display(),
         started.elapsed().as_secs_f64(),
         s.flight_s,

@@ -5,9 +5,10 @@
 //! runs with no files.
 
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 use glam::{DQuat, DVec3};
-use pislerp_flight::{FlightPlan, PlanDate, TruthSample};
+use pislerp_flight::{FlightPlan, PlanDate, Simulation, TruthSample};
 use pislerp_igrf::{CachedField, GeodeticPoint, GeomagneticModel};
 use pislerp_sensors::{SensorsSection, TrueSensors};
 use serde::Deserialize;
@@ -374,31 +375,117 @@ impl LoadedConfig {
 
     /// Flies the plan, evaluates the field along the track and simulates the sensors.
     pub fn scenario(&self, run_index: u32) -> Result<Scenario, CliError> {
+        self.scenario_streamed(run_index, |_| {}, |_, _| {})
+    }
+
+    /// [`Self::scenario`], handing out the stream while it is made: `on_start` gets the flight
+    /// before its first sample, `on_rows` each next [`STREAM_CHUNK_ROWS`] rows (the last piece
+    /// shorter) with their reference fields, in order. Errors are those of [`Self::scenario`]:
+    /// the flight's first, then the sensors' (rows stop coming at the first error).
+    pub fn scenario_streamed(
+        &self,
+        run_index: u32,
+        on_start: impl FnOnce(&Simulation),
+        mut on_rows: impl FnMut(&[StreamRow], &[Option<DVec3>]),
+    ) -> Result<Scenario, CliError> {
         let plan = self.flight_plan(run_index)?;
         let year = match &plan.date {
             PlanDate::DecimalYear(y) => *y,
             PlanDate::Iso(s) => pislerp_igrf::parse_date(s)
                 .map_err(|e| CliError::new(format!("{}: [flight] date `{s}`: {e}", self.origin)))?,
         };
-        let started = std::time::Instant::now();
-        let truth = pislerp_flight::simulate(&plan)
-            .map_err(|e| CliError::new(format!("{}: flight: {e}", self.origin)))?;
-        let flight_s = started.elapsed().as_secs_f64();
-        let started = std::time::Instant::now();
+        let flight_error =
+            |e: pislerp_flight::FlightError| CliError::new(format!("{}: flight: {e}", self.origin));
+        let started = Instant::now();
+        let mut sim = Simulation::new(&plan).map_err(flight_error)?;
+        let mut truth = Vec::with_capacity(sim.expected_samples().unwrap_or(0));
+        let mut flight_s = started.elapsed().as_secs_f64();
+        on_start(&sim);
+        let started = Instant::now();
         let model = geomagnetic_model(&self.config.field.model)
-            .map_err(|e| CliError::new(format!("{}: [field] {e}", self.origin)))?;
-        let mut cache = CachedField::new(&model, self.config.field.tolerance_nt)
-            .map_err(|e| CliError::new(format!("{}: [field] tolerance_nt: {e}", self.origin)))?;
-        let mut sensors_section = self.sensors()?;
+            .map_err(|e| CliError::new(format!("{}: [field] {e}", self.origin)));
+        // A sensor or field error is reported after the flight's own (the flight is flown first).
+        let mut sensors =
+            model.and_then(|m| SensorRun::new(self, &m, run_index, &plan, year, truth.capacity()));
+        let mut sensors_s = started.elapsed().as_secs_f64();
+        loop {
+            let started = Instant::now();
+            let from = truth.len();
+            for s in sim.by_ref().take(STREAM_CHUNK_ROWS) {
+                truth.push(s.map_err(flight_error)?);
+            }
+            flight_s += started.elapsed().as_secs_f64();
+            if truth.len() == from {
+                break;
+            }
+            let started = Instant::now();
+            if let Ok(run) = &mut sensors {
+                match run.measure(&truth[from..]) {
+                    Ok(()) => on_rows(&run.rows[from..], &run.refs[from..]),
+                    Err(e) => sensors = Err(e),
+                }
+            }
+            sensors_s += started.elapsed().as_secs_f64();
+        }
+        let run = sensors?;
+        Ok(Scenario {
+            plan,
+            truth,
+            rows: run.rows,
+            mag_ref_ned_nt: run.refs,
+            decimal_year: year,
+            field_evaluations: (run.cache.evaluations(), run.cache.calls()),
+            flight_s,
+            sensors_s,
+        })
+    }
+}
+
+/// Rows per piece of [`LoadedConfig::scenario_streamed`].
+pub const STREAM_CHUNK_ROWS: usize = 4096;
+
+/// The field along the track and the sensor simulation of one scenario, sample by sample.
+struct SensorRun {
+    origin: String,
+    year: f64,
+    cache: CachedField,
+    imu: pislerp_sensors::SensorModel,
+    rows: Vec<StreamRow>,
+    refs: Vec<Option<DVec3>>,
+}
+
+impl SensorRun {
+    fn new(
+        cfg: &LoadedConfig,
+        model: &GeomagneticModel,
+        run_index: u32,
+        plan: &FlightPlan,
+        year: f64,
+        capacity: usize,
+    ) -> Result<Self, CliError> {
+        let origin = &cfg.origin;
+        let cache = CachedField::new(model, cfg.config.field.tolerance_nt)
+            .map_err(|e| CliError::new(format!("{origin}: [field] tolerance_nt: {e}")))?;
+        let mut sensors_section = cfg.sensors()?;
         sensors_section.seed = derived_seed(sensors_section.seed, run_index);
-        let mut imu = sensors_section
-            .model(self.base_dir.as_deref(), plan.output_rate_hz)
-            .map_err(|e| CliError::new(format!("{}: {e}", self.origin)))?;
-        let mut rows = Vec::with_capacity(truth.len());
-        let mut refs = Vec::with_capacity(truth.len());
-        for s in &truth {
+        let imu = sensors_section
+            .model(cfg.base_dir.as_deref(), plan.output_rate_hz)
+            .map_err(|e| CliError::new(format!("{origin}: {e}")))?;
+        Ok(Self {
+            origin: origin.clone(),
+            year,
+            cache,
+            imu,
+            rows: Vec::with_capacity(capacity),
+            refs: Vec::with_capacity(capacity),
+        })
+    }
+
+    /// The rows of the next `truth` samples.
+    fn measure(&mut self, truth: &[TruthSample]) -> Result<(), CliError> {
+        for s in truth {
             let point = GeodeticPoint::new(s.lat_deg, s.lon_deg, s.alt_m);
-            let b = cache.field(&point, year).map_err(|e| {
+            let b = self.cache.field(&point, self.year).map_err(|e| {
                 CliError::new(format!("{}: geomagnetic field at t = {} s: {e}", self.origin, s.t_s))
             })?;
             let b_ned = DVec3::new(b.north_nt, b.east_nt, b.down_nt);
@@ -413,15 +500,15 @@ impl LoadedConfig {
                 truth_in.gyr_rad_s += s.vibration_gyro_rad_s;
                 truth_in.acc_m_s2 += s.vibration_acc_m_s2;
             }
-            let m = imu.measure(&truth_in);
+            let m = self.imu.measure(&truth_in);
             let airspeed = s.airspeed_m_s();
-            rows.push(StreamRow {
+            self.rows.push(StreamRow {
                 t_s: s.t_s,
                 gyr_rad_s: m.gyr_rad_s,
                 acc_m_s2: m.acc_m_s2,
                 mag_nt: Some(m.mag_nt),
                 // The profile's pitot reading when it has an [airspeed] section, else the truth.
-                airspeed_m_s: Some(imu.measure_airspeed(airspeed).unwrap_or(airspeed)),
+                airspeed_m_s: Some(self.imu.measure_airspeed(airspeed).unwrap_or(airspeed)),
                 position: Some([s.lat_deg, s.lon_deg, s.alt_m]),
                 truth: Some(q),
                 vel_ned_m_s: Some(s.vel_ned_m_s),
@@ -429,18 +516,9 @@ impl LoadedConfig {
                 gps_vel_ned_m_s: None,
                 decimal_year: None,
             });
-            refs.push(Some(b_ned));
+            self.refs.push(Some(b_ned));
         }
-        Ok(Scenario {
-            plan,
-            truth,
-            rows,
-            mag_ref_ned_nt: refs,
-            decimal_year: year,
-            field_evaluations: (cache.evaluations(), cache.calls()),
-            flight_s,
-            sensors_s: started.elapsed().as_secs_f64(),
-        })
+        Ok(())
     }
 }
 
