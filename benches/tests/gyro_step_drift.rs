@@ -8,8 +8,8 @@
 //! their sum: each step adds a second-order rotation `theta^2 / 2 (1, -1, 1)` (theta = 1 mrad here),
 //! whose part along the axis of rotation, `theta^2 / (2 sqrt(3))` per step, adds up: 142.9 deg
 //! over the day by that estimate. The printed figures
-//! (`cargo test --release -p pislerp-benches --test gyro_step_drift -- --nocapture`) are the ones
-//! the doc of `GyroStep::SmallRotations` quotes.
+//! (`cargo test -p pislerp-benches --test gyro_step_drift -- --nocapture`) are the ones the doc of
+//! `GyroStep::SmallRotations` quotes.
 
 use glam::{DQuat, DVec3};
 use pislerp_estimator::pi_slerp::GyroStep;

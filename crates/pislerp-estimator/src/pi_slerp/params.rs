@@ -76,7 +76,7 @@ pub enum GyroStep {
     /// rotation's axis adds up. With a noise-free constant rate of (0.1, 0.1, 0.1) rad/s
     /// (9.9 deg/s about (1, 1, 1)/sqrt(3)) at 100 Hz, `gyro-only` in f64 with this step is
     /// 142.9 deg off the truth after 24 h, where [`GyroStep::Exact`] stays within 3e-6 deg
-    /// (`cargo test --release -p pislerp-benches --test gyro_step_drift -- --nocapture`). At the
+    /// (`cargo test -p pislerp-benches --test gyro_step_drift -- --nocapture`). At the
     /// rates and spans of a flight the difference is small (it grows with the square of the
     /// step's rotation).
     SmallRotations,
