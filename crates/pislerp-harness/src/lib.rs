@@ -15,7 +15,8 @@
 //! (`crates/pislerp-harness/tests/`) and the benches (`benches/`) use: [`cli`] and [`dispatch`]
 //! (the binary), [`CliError`], [`scenario::Scenario`] and [`scenario::load_config`],
 //! [`io::stream`] (read and write a sensor stream), [`sweep::grid::Grid`] and
-//! [`sweep::DEFAULT_MAX_RUNS`], and [`import::sensor_log::Window`] and [`import::ulog::read_ulog`].
+//! [`sweep::DEFAULT_MAX_RUNS`], [`import::sensor_log::Window`] and [`import::ulog::read_ulog`], and,
+//! for the run bench, [`run_estimator`] and [`run_while_flying`].
 //!
 //! Depends on: `pislerp-flight`, `pislerp-sensors`, `pislerp-igrf`, `pislerp-estimator` and
 //! `pislerp-quat` (the scenario's parts), `clap` (arguments), `csv` and `ryu` (streams, point files), `matfile`
@@ -41,6 +42,9 @@ pub(crate) mod broad_data;
 pub(crate) mod estimation;
 pub mod io;
 pub(crate) mod report;
+
+pub use estimation::drive::run_estimator;
+pub use run::run_while_flying;
 pub mod scenario;
 
 pub use error::CliError;
