@@ -422,6 +422,9 @@ fn angle_of_attack_is_estimated_in_a_turn_without_flow_angles() {
             alpha_estimation_tau_s,
             acc_bias_tau_s: None,
             rest: None,
+            // These gains, not the coarse-gyro switch's: the estimate's first minutes tilt the
+            // attitude, and the integral takes part of that for a bias above the switch's.
+            coarse_gyro: None,
             ..PiSlerpParams::default()
         };
         let mut f = PiSlerp::<f64>::new(p, 1.0 / 60.0, given(att)).unwrap();

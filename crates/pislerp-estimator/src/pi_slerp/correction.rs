@@ -23,6 +23,7 @@ use pislerp_quat::{Real, Vector3, exp, log};
 
 use super::adaptive_gain::adapted_gains;
 use super::air_motion::{air_velocity, airspeed_rate, given_flow, update_alpha};
+use super::coarse_gyro::coarse_gyro_on;
 use super::mag_bias::remove_mag_bias;
 use super::mag_gate::mag_gate_accepts;
 use super::{Coefficients, Construction, HardIron, HardIronState, PiSlerp, PiSlerpState, flying};
@@ -318,8 +319,9 @@ impl<R: Real> PiSlerp<R> {
     /// (eqs. 26-28) as the bias-correcting rate, limited to `max_bias_rad_s` (at rest pulled
     /// towards the gyro reading), and the SLERP (eqs. 20-23, 29) `q = exp(K_p e) q_pred`. The
     /// heading part (earth z) has its own time constant (`heading_tau_s`); at rest the heading
-    /// keeps its flight fraction unless `RestDetection::heading_at_rest`: rest says nothing of
-    /// the magnetometer's calibration.
+    /// is held unless `RestDetection::heading_at_rest` (the vehicle does not turn and the gyro's
+    /// bias is being learnt, while rest says nothing of the magnetometer's calibration). Then
+    /// the coarse-gyro switch (`coarse_gyro.rs`) judges the new bias estimate.
     #[inline(always)]
     fn pi_merge(
         &mut self,
@@ -339,7 +341,7 @@ impl<R: Real> PiSlerp<R> {
         };
         let h = match (at_rest, coeffs.rest_heading) {
             (true, true) => R::ONE,
-            (true, false) if coeffs.kp_rest > R::ZERO => coeffs.kp * coeffs.heading_ratio / coeffs.kp_rest,
+            (true, false) => R::ZERO,
             _ => coeffs.heading_ratio,
         };
         let mut c = self.state.bias_correction_rad_s + r.rotate_to_body(scale_z(e_ned, h * h)) * k_bias;
@@ -349,12 +351,33 @@ impl<R: Real> PiSlerp<R> {
         self.state.bias_correction_rad_s = limit_length(c, coeffs.max_bias_rad_s);
         let q = exp(scale_z(e_ned, h) * kp) * q_pred;
         self.state.attitude = pislerp_quat::try_normalize(q).unwrap_or(q_pred);
+        self.update_coarse_gyro(motion_corrected || at_rest);
     }
 
     /// Recomputes the coefficients when the time a correction covers differs from theirs.
     fn refresh_coefficients(&mut self, dt_s: R) {
         if dt_s != self.coefficients.dt_s {
-            self.coefficients = Coefficients::new(&self.params, dt_s.to_f64());
+            self.coefficients = Coefficients::new(&self.active_params(), dt_s.to_f64());
+        }
+    }
+
+    /// The coarse-gyro switch after the integral's update (`coarse_gyro.rs`), judged only when
+    /// the accelerometer's attitude is the vehicle's (`trusted`: motion-corrected, or at rest);
+    /// the coefficients follow a change.
+    fn update_coarse_gyro(&mut self, trusted: bool) {
+        let Some(c) = self.params.coarse_gyro else { return };
+        if !trusted {
+            return;
+        }
+        let min_bias_rad_s = R::from_f64(c.min_bias_deg_s.to_radians());
+        let on = coarse_gyro_on(
+            self.state.coarse_gyro,
+            self.state.bias_correction_rad_s,
+            min_bias_rad_s * min_bias_rad_s,
+        );
+        if on != self.state.coarse_gyro {
+            self.state.coarse_gyro = on;
+            self.coefficients = Coefficients::new(&self.active_params(), self.coefficients.dt_s.to_f64());
         }
     }
 

@@ -3,6 +3,7 @@
 
 mod adaptive_gain;
 mod air_motion;
+mod coarse_gyro;
 mod correction;
 #[cfg(test)]
 mod fast_path_tests;
@@ -14,6 +15,7 @@ mod state;
 #[cfg(test)]
 mod state_tests;
 
+pub use coarse_gyro::CoarseGyro;
 pub use hard_iron::HardIron;
 pub(crate) use hard_iron::HardIronState;
 pub use params::{Construction, Gains, GyroStep, MagGate, PiSlerpParams, RestDetection};
@@ -151,6 +153,7 @@ impl<R: Real> PiSlerp<R> {
             readings_since_correction: 0,
             mag_sum_nt: R::Vec3::ZERO,
             mag_readings_since_correction: 0,
+            coarse_gyro: false,
         }
     }
 
@@ -178,6 +181,8 @@ impl<R: Real> PiSlerp<R> {
         match attitude {
             Some(q) if finite => {
                 self.state = PiSlerpState { attitude: q, ..state };
+                // The restored state's gains (the coarse-gyro switch's, if it was on).
+                self.coefficients = Coefficients::new(&self.active_params(), self.coefficients.dt_s.to_f64());
                 true
             }
             _ => false,
@@ -187,6 +192,15 @@ impl<R: Real> PiSlerp<R> {
     /// The estimated gyro bias, body frame, rad/s (`-bias_correction_rad_s`).
     pub fn gyro_bias_rad_s(&self) -> R::Vec3 {
         -self.state.bias_correction_rad_s
+    }
+
+    /// The parameters the correction's gains come from: the coarse-gyro switch's once it is on
+    /// ([`PiSlerpParams::coarse_gyro`]), else the filter's own.
+    fn active_params(&self) -> PiSlerpParams {
+        match (self.state.coarse_gyro, self.params.coarse_gyro) {
+            (true, Some(c)) => c.applied_to(&self.params),
+            _ => self.params,
+        }
     }
 
     /// A step between corrections (`correction_interval_s`): the gyro propagation with the

@@ -9,6 +9,7 @@ use crate::centripetal::CentripetalModel;
 use crate::error::{ConfigError, in_range, non_negative, positive};
 use crate::input::STANDARD_GRAVITY_M_S2;
 
+use super::coarse_gyro::CoarseGyro;
 use super::hard_iron::HardIron;
 
 /// How the proportional and integral gains are given.
@@ -214,10 +215,12 @@ pub struct RestDetection {
     /// Correction time constant at rest, s (default 10; 0.5 in the hand-held and consumer sets).
     pub tau_s: f64,
     /// Whether the heading corrects at rest with `tau_s` too (default `false`: at rest only the
-    /// tilt corrects faster, the heading keeps its flight time constant, since rest says nothing
-    /// of the magnetometer's calibration: on the flight family's ground starts a Table 1
-    /// magnetometer's 400 nT offset, a degree of heading, was followed within seconds; `true` in
-    /// the hand-held set, where BROAD's mean is 3.38 deg with it and 3.83 without).
+    /// tilt corrects, and the heading is held where the gyro keeps it, since the vehicle does not
+    /// turn, the gyro's bias is being learnt, and rest says nothing of the magnetometer's
+    /// calibration: on the flight family's ground starts a Table 1 magnetometer's 400 nT offset,
+    /// a degree of heading, was followed within seconds at the rest's time constant, and by half
+    /// a degree in 3 minutes of idle at the flight's 300 s; `true` in the hand-held set, where
+    /// BROAD's mean is 3.38 deg with it and 3.83 without).
     pub heading_at_rest: bool,
     /// Time constant of the bias estimate at rest (low-pass of the gyro reading), s (default 60;
     /// 2 in the hand-held and consumer sets). An engine's vibration aliased into the gyro
@@ -398,6 +401,10 @@ pub struct PiSlerpParams {
     /// asks. (The sum holds the samples with a usable accelerometer; it is a trigger, not a
     /// measurement.) No effect at `correction_interval_s == 0`.
     pub correction_max_rotation_deg: f64,
+    /// The coarse-gyro switch (default: on, [`CoarseGyro::default`]; the hand-held, consumer and
+    /// paper sets: none): once the bias estimate shows a consumer-grade gyro, the correction
+    /// takes the consumer set's gains.
+    pub coarse_gyro: Option<CoarseGyro>,
 }
 
 impl Default for PiSlerpParams {
@@ -427,6 +434,7 @@ impl Default for PiSlerpParams {
             gravity_m_s2: STANDARD_GRAVITY_M_S2,
             correction_interval_s: 0.3,
             correction_max_rotation_deg: 2.0,
+            coarse_gyro: Some(CoarseGyro::default()),
         }
     }
 }
@@ -455,13 +463,15 @@ impl PiSlerpParams {
                 heading_at_rest: true,
                 ..RestDetection::quick()
             }),
+            coarse_gyro: None,
             ..Self::default()
         }
     }
 
     /// The consumer-sensor set: the fixed-wing set with a correction time constant of 30 s, an
     /// integral of 60 s, a heading time constant of 10 s, the rate gain at 20 deg/s and the
-    /// error gain at 2 deg ([`heading_tau_s`](Self::heading_tau_s)),
+    /// error gain at 2 deg ([`heading_tau_s`](Self::heading_tau_s)), the quick rest (0.5 s,
+    /// 2 s): the gains of [`CoarseGyro::default`] from the first sample, without the switch;
     /// for a consumer 9-axis part after a rough calibration (gyro bias of tenths of a degree per
     /// second, percent scale errors, a hard iron of thousands of nT). Chosen on the tuning half of
     /// the flight family's consumer flights (`configs/sweeps/family.md`): with these sensors the
@@ -469,14 +479,7 @@ impl PiSlerpParams {
     /// faster than its tilt is disturbed; with Table 1 sensors this set follows the
     /// magnetometer's and accelerometer's errors instead.
     pub fn consumer() -> Self {
-        Self {
-            gains: Gains::TimeConstants { tau_s: 30.0, bias_tau_s: 60.0 },
-            heading_tau_s: Some(10.0),
-            rest: Some(RestDetection::quick()),
-            rate_gain_ref_deg_s: Some(20.0),
-            error_gain_ref_deg: Some(2.0),
-            ..Self::fixed_wing()
-        }
+        CoarseGyro::default().applied_to(&Self::fixed_wing())
     }
 
     /// The paper's filter, every improvement off: per-sample gains `kp`, `ki`, field-first
@@ -502,6 +505,7 @@ impl PiSlerpParams {
             mag_bias_tau_s: None,
             correction_interval_s: 0.0,
             correction_max_rotation_deg: f64::INFINITY,
+            coarse_gyro: None,
             ..Self::default()
         }
     }
@@ -567,6 +571,9 @@ impl PiSlerpParams {
                 expected: "a value >= 0 (inf: any rate)",
                 got: self.error_gain_max_rate_deg_s,
             });
+        }
+        if let Some(c) = self.coarse_gyro {
+            c.validate(self)?;
         }
         positive("max_dt_s", self.max_dt_s)?;
         positive("gravity_m_s2", self.gravity_m_s2)?;

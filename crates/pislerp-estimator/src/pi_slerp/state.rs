@@ -68,6 +68,10 @@ pub struct PiSlerpState<R: Real> {
     pub(crate) mag_sum_nt: R::Vec3,
     /// How many readings `mag_sum_nt` holds.
     pub(crate) mag_readings_since_correction: u32,
+    /// Whether the coarse-gyro switch's gains apply ([`PiSlerpParams::coarse_gyro`]).
+    ///
+    /// [`PiSlerpParams::coarse_gyro`]: crate::PiSlerpParams::coarse_gyro
+    pub(crate) coarse_gyro: bool,
 }
 
 impl<R: Real> PiSlerpState<R> {
@@ -106,6 +110,14 @@ impl<R: Real> PiSlerpState<R> {
     /// How long the rest conditions have held, s.
     pub fn rest_time_s(&self) -> R {
         self.rest_time_s
+    }
+
+    /// Whether the coarse-gyro switch's gains apply: the bias estimate has shown a gyro of a
+    /// coarser grade than the main gains are for ([`PiSlerpParams::coarse_gyro`]).
+    ///
+    /// [`PiSlerpParams::coarse_gyro`]: crate::PiSlerpParams::coarse_gyro
+    pub fn coarse_gyro(&self) -> bool {
+        self.coarse_gyro
     }
 
     /// The angle-of-attack estimate of the centripetal correction, rad (zero without

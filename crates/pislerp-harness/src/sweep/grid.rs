@@ -511,10 +511,11 @@ mod tests {
                     | "rest"
                     | "hard_iron"
                     | "rest_needs_airspeed"
-                    | "rest_heading_at_rest" => toml::Value::Boolean(true),
+                    | "rest_heading_at_rest"
+                    | "coarse_gyro" => toml::Value::Boolean(true),
                     "kp" => toml::Value::Float(0.01),
                     "ki" => toml::Value::Float(1e-6),
-                    "bias_tau_s" => toml::Value::Float(1000.0),
+                    "bias_tau_s" | "coarse_gyro_bias_tau_s" => toml::Value::Float(1000.0),
                     _ => toml::Value::Float(0.5),
                 };
                 let table = toml::Table::from_iter([("name".to_string(), kind.into()), (key.clone(), value)]);
