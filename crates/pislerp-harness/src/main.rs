@@ -7,6 +7,7 @@ use clap::error::ErrorKind;
 use pislerp_harness::cli::Cli;
 
 fn main() -> ExitCode {
+    exit_quietly_on_closed_stdout();
     let cli = match Cli::try_parse() {
         Ok(cli) => cli,
         Err(err) => return report_parse_error(&err),
@@ -46,4 +47,24 @@ fn report_parse_error(err: &clap::Error) -> ExitCode {
             ExitCode::from(2)
         }
     }
+}
+
+/// `pislerp ... | head` closes standard output early, and the next `println!` fails with a
+/// broken pipe, which the standard library reports as a panic. The process then ends quietly with
+/// status 141 (128 + SIGPIPE, what a shell reports for a tool the closed pipe stopped), as
+/// command-line tools do; every other panic keeps the default report.
+fn exit_quietly_on_closed_stdout() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let payload = info.payload();
+        let message = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.starts_with("failed printing to stdout") && message.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        default(info);
+    }));
 }
