@@ -24,6 +24,10 @@
 //! `serde`, `serde_json` and `toml` (configs, summaries), `rayon` (parallel runs), `indicatif`
 //! (progress) and `plotters` (PNG plots).
 
+// The harness is the `pislerp` binary's library: its docs are for the people who work on it, and
+// they link its crate-private modules (resolved by `cargo doc --document-private-items`).
+#![allow(rustdoc::private_intra_doc_links)]
+
 pub mod cli;
 pub mod error;
 

@@ -4,7 +4,7 @@
 //! The default config, `configs/paper.toml`, is embedded in the binary: the paper's experiment
 //! runs with no files.
 //!
-//! [`reference`]: the reference field of a recorded stream (`pislerp estimate`, `pislerp import
+//! [`reference`](mod@reference): the reference field of a recorded stream (`pislerp estimate`, `pislerp import
 //! csv`), from the same geomagnetic model.
 
 pub(crate) mod reference;
