@@ -5,11 +5,7 @@ mod common;
 
 use std::process::Stdio;
 
-use common::pislerp;
-
-fn repo(path: &str) -> String {
-    format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
-}
+use common::{pislerp, repo};
 
 #[test]
 fn a_closed_stdout_ends_the_run_quietly() {

@@ -3,11 +3,7 @@
 
 mod common;
 
-use common::{one_error_line, pislerp};
-
-fn repo(path: &str) -> String {
-    format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
-}
+use common::{one_error_line, pislerp, repo};
 
 fn family(dir: &std::path::Path, text: &str) -> std::path::PathBuf {
     let p = dir.join("f.toml");

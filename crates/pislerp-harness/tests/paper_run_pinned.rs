@@ -6,11 +6,7 @@
 use std::collections::HashMap;
 
 mod common;
-use common::pislerp;
-
-fn repo(path: &str) -> String {
-    format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
-}
+use common::{pislerp, repo};
 
 /// As the run table prints a figure (3 decimals).
 fn printed(x: f64) -> String {

@@ -4,11 +4,7 @@
 use std::path::Path;
 
 mod common;
-use common::{one_error_line, pislerp};
-
-fn repo(path: &str) -> String {
-    format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
-}
+use common::{one_error_line, pislerp, repo};
 
 #[test]
 fn run_smoke_writes_every_output() {

@@ -16,3 +16,8 @@ pub fn one_error_line(o: &Output) -> String {
     assert!(err.starts_with("pislerp: error: "), "{err}");
     err
 }
+
+/// A path in the repository, from its root.
+pub fn repo(path: &str) -> String {
+    format!("{}/../../{path}", env!("CARGO_MANIFEST_DIR"))
+}
