@@ -169,7 +169,7 @@ def main():
     family = (HEADER + "# The flight family: `pislerp family configs/family.toml` (keys: configs/README.md).\n"
               "# Defaults are chosen on the `tuning` half; the `check` half is kept out of the tuning and\n"
               "# reported beside it. Figures and command: configs/sweeps/family.md.\n"
-              "runs = 2\n\n"
+              "runs = 4\n\n"
               '[[estimators]]\nname = "gyro-only"\n\n[[estimators]]\nname = "pi-slerp"\n\n'
               '[[estimators]]\nname = "pi-slerp"\nlabel = "pi-slerp-consumer"\npreset = "consumer"\n\n'
               '[[estimators]]\nname = "pi-slerp"\nlabel = "pi-slerp-paper"\npreset = "paper"\n\n'

@@ -54,6 +54,12 @@ pub struct CoarseGyro {
     /// Bias time constant at rest, s (default 2: a consumer gyro's bias is learnt within seconds
     /// on the ground), as [`RestDetection::bias_tau_s`].
     pub rest_bias_tau_s: f64,
+    /// Accelerometer-bias time constant, s (default 200), as [`PiSlerpParams::acc_bias_tau_s`]
+    /// (when the filter's own set has that estimate on): a consumer accelerometer's bias of
+    /// 0.05 m/s^2 is 0.3 deg of tilt, worth learning in turns. The flight family's consumer
+    /// median is 4.2 deg with 200 s or 800 s; the independent `aggressive_canberra_consumer`
+    /// stream scores 3.3 deg with 200 s, 4.0 with 800 s (`configs/sweeps/family.md`).
+    pub acc_bias_tau_s: f64,
 }
 
 impl Default for CoarseGyro {
@@ -67,6 +73,7 @@ impl Default for CoarseGyro {
             error_gain_ref_deg: 2.0,
             rest_tau_s: 0.5,
             rest_bias_tau_s: 2.0,
+            acc_bias_tau_s: 200.0,
         }
     }
 }
@@ -84,6 +91,7 @@ impl CoarseGyro {
                 bias_tau_s: self.rest_bias_tau_s,
                 ..r
             }),
+            acc_bias_tau_s: params.acc_bias_tau_s.map(|_| self.acc_bias_tau_s),
             coarse_gyro: None,
             ..*params
         }

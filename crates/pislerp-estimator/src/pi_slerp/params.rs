@@ -309,8 +309,13 @@ pub struct PiSlerpParams {
     /// Dutch-roll motions, which the centripetal model cannot know and which are large next to
     /// gravity, before the nonlinear construction of the accelerometer/magnetometer attitude.
     pub acc_lowpass_tau_s: Option<f64>,
-    /// Accelerometer-bias estimation time constant, s (default 200, from the sweep in
-    /// `configs/sweeps/pi-slerp-defaults.md`; paper: none). The filter
+    /// Accelerometer-bias estimation time constant, s (default 800, from the flight family,
+    /// `configs/sweeps/family.md`; 200 in the hand-held set, from
+    /// `configs/sweeps/pi-slerp-defaults.md`, and in the coarse-gyro gains; paper: none). In level
+    /// flight a bias cannot be told from tilt, so the estimate takes part of every tilt error
+    /// that outlasts its time constant. With Table 1's accelerometer (a bias of 0.002 m/s^2,
+    /// 0.01 deg of tilt, not worth learning) 200 s left three times the pitch error on the
+    /// family's loiters (0.34 against 0.12 deg on `loiter-saocarlos`). The filter
     /// keeps a body-frame accelerometer bias estimate, subtracted from every reading, and moves it
     /// towards the residual between the (low-passed, corrected) accelerometer and the gravity the
     /// predicted attitude expects. A body-fixed bias is told apart from a tilt error by the
@@ -429,7 +434,7 @@ impl Default for PiSlerpParams {
             error_gain_max_rate_deg_s: 5.0,
             mag_bias_tau_s: Some(60.0),
             acc_lowpass_tau_s: Some(4.0),
-            acc_bias_tau_s: Some(200.0),
+            acc_bias_tau_s: Some(800.0),
             max_dt_s: 0.5,
             gravity_m_s2: STANDARD_GRAVITY_M_S2,
             correction_interval_s: 0.3,
@@ -463,6 +468,7 @@ impl PiSlerpParams {
                 heading_at_rest: true,
                 ..RestDetection::quick()
             }),
+            acc_bias_tau_s: Some(200.0),
             coarse_gyro: None,
             ..Self::default()
         }
@@ -471,7 +477,7 @@ impl PiSlerpParams {
     /// The consumer-sensor set: the fixed-wing set with a correction time constant of 30 s, an
     /// integral of 60 s, a heading time constant of 10 s, the rate gain at 20 deg/s and the
     /// error gain at 2 deg ([`heading_tau_s`](Self::heading_tau_s)), the quick rest (0.5 s,
-    /// 2 s): the gains of [`CoarseGyro::default`] from the first sample, without the switch;
+    /// 2 s) and the accelerometer bias at 200 s: the gains of [`CoarseGyro::default`] from the first sample, without the switch;
     /// for a consumer 9-axis part after a rough calibration (gyro bias of tenths of a degree per
     /// second, percent scale errors, a hard iron of thousands of nT). Chosen on the tuning half of
     /// the flight family's consumer flights (`configs/sweeps/family.md`): with these sensors the
