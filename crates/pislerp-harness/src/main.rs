@@ -41,12 +41,22 @@ fn report_parse_error(err: &clap::Error) -> ExitCode {
         }
         _ => {
             let rendered = err.render().to_string();
-            let first = rendered.lines().next().unwrap_or("error: invalid command line");
-            let first = first.strip_prefix("error: ").unwrap_or(first);
+            let first = first_paragraph(&rendered);
+            let first = if first.is_empty() { "invalid command line" } else { &first };
             eprintln!("pislerp: error: {first} (try `pislerp --help`)");
             ExitCode::from(2)
         }
     }
+}
+
+/// clap's message up to its first blank line or usage block, on one line, without its `error: `
+/// prefix: a missing argument's message lists the arguments on the lines after its first
+/// (`the following required arguments were not provided: --estimator <ESTIMATOR>`).
+fn first_paragraph(rendered: &str) -> String {
+    let lines: Vec<&str> =
+        rendered.lines().map(str::trim).take_while(|l| !l.is_empty() && !l.starts_with("Usage:")).collect();
+    let joined = lines.join(" ");
+    joined.strip_prefix("error: ").unwrap_or(&joined).to_string()
 }
 
 /// `pislerp ... | head` closes standard output early, and the next `println!` fails with a

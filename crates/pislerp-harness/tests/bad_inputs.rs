@@ -359,3 +359,13 @@ fn messages_name_the_file_and_key_on_one_line() {
     std::fs::write(d.path().join("one.csv"), one_row).unwrap();
     refused(d.path(), &estimate_args("one.csv", "o.csv"), &["one.csv", "at least two"]);
 }
+
+#[test]
+fn a_missing_argument_is_named_on_the_one_error_line() {
+    let o = pislerp().args(["estimate", "--input", "x.csv"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    let line = one_error_line(&o);
+    assert!(line.contains("required arguments were not provided"), "{line}");
+    assert!(line.contains("--estimator <ESTIMATOR>") && line.contains("--out <OUT>"), "{line}");
+    assert!(!line.contains("Usage"), "{line}");
+}
