@@ -481,7 +481,9 @@ fn airspeed_rate_removes_the_acceleration_of_a_speed_change() {
 fn rest_detection_learns_the_bias_fast() {
     let q = DQuat::from_rotation_z(0.2);
     let bias = DVec3::new(0.01, 0.0, -0.01);
-    let samples = stationary(q, 20.0, 100.0, bias);
+    // 30 s: the hand-held set's 4 s bias estimate, from rest at 1.5 s, needs about 21 s to come
+    // within 1e-4 rad/s of the 0.014 rad/s bias.
+    let samples = stationary(q, 30.0, 100.0, bias);
     let mut f = PiSlerp::<f64>::new(PiSlerpParams::hand_held(), 0.01, given(q)).unwrap();
     run(&mut f, &samples);
     assert!(f.status().at_rest);

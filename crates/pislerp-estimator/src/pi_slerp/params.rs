@@ -220,13 +220,17 @@ pub struct RestDetection {
     /// calibration: on the flight family's ground starts a Table 1 magnetometer's 400 nT offset,
     /// a degree of heading, was followed within seconds at the rest's time constant, and by half
     /// a degree in 3 minutes of idle at the flight's 300 s; `true` in the hand-held set, where
-    /// BROAD's mean is 3.38 deg with it and 3.83 without).
+    /// BROAD's mean is 3.20 deg with it and 4.00 without).
     pub heading_at_rest: bool,
-    /// Time constant of the bias estimate at rest (low-pass of the gyro reading), s (default 60;
-    /// 2 in the hand-held and consumer sets). An engine's vibration aliased into the gyro
-    /// readings leaves a 2 s estimate a few hundredths of a degree per second off, which a Table 1
-    /// gyro's heading then carries into the flight (the flight family's ground starts,
-    /// `configs/sweeps/family.md`).
+    /// Time constant of the bias estimate at rest (low-pass of the interval's mean gyro), s
+    /// (default 60; 2 in the consumer set, 4 in the hand-held set). An engine's vibration aliased
+    /// into the gyro readings leaves a 2 s estimate a few hundredths of a degree per second off,
+    /// which a Table 1 gyro's heading then carries into the flight (the flight family's ground
+    /// starts, `configs/sweeps/family.md`). Judged on the interval's mean, a slow or
+    /// back-and-forth motion of a hand-held sensor can pass for rest for a correction or two: the
+    /// estimate then takes in the motion's rate as bias, at 4 s half as much of it as at 2 s,
+    /// while a still sensor's bias is still learnt in about 12 s (BROAD's mean 3.20 deg against
+    /// 3.38 at 2 s, `configs/sweeps/pi-slerp-hand-held-rest.md`).
     pub bias_tau_s: f64,
     /// Largest airspeed at rest, m/s (default 5: a pitot at rest reads a few m/s of offset and
     /// noise, even negative ones, and a small aircraft lifts off at 10-15 m/s). A sample whose
@@ -240,9 +244,9 @@ pub struct RestDetection {
 }
 
 impl RestDetection {
-    /// The quick rest of the hand-held and consumer sets: `tau_s` 0.5 s, `bias_tau_s` 2 s (a
-    /// consumer gyro's bias of a degree per second is learnt within seconds), otherwise the
-    /// defaults.
+    /// The quick rest: `tau_s` 0.5 s, `bias_tau_s` 2 s (a consumer gyro's bias of a degree per
+    /// second is learnt within seconds; the values of the consumer set and the coarse-gyro
+    /// switch), otherwise the defaults. The hand-held set takes it with `bias_tau_s` 4 s.
     pub fn quick() -> Self {
         Self { tau_s: 0.5, bias_tau_s: 2.0, ..Self::default() }
     }
@@ -448,11 +452,13 @@ impl PiSlerpParams {
 
     /// The hand-held set (a sensor carried, or on a desk or a ground vehicle without a pitot):
     /// `tau_s` 150 s, `bias_tau_s` 300 s, the rate gain at 20 deg/s and the error gain at 2 deg
-    /// (the defaults before the flight family), otherwise the defaults, with rest detected from the gyro and accelerometer alone when a sample has no
-    /// airspeed ([`RestDetection::needs_airspeed`] `false`). Chosen with BROAD's trials
-    /// (`configs/sweeps/broad-race.md`). On a fixed-wing stream without an airspeed it declares
-    /// rest in calm, straight cruise and learns the slow turn rate there as gyro bias: use the
-    /// fixed-wing set there.
+    /// (the defaults before the flight family), otherwise the defaults, with rest detected from
+    /// the gyro and accelerometer alone when a sample has no airspeed
+    /// ([`RestDetection::needs_airspeed`] `false`), the heading corrected at rest, and the quick
+    /// rest with a 4 s bias estimate ([`RestDetection::bias_tau_s`]). Chosen with BROAD's trials
+    /// (`configs/sweeps/broad-race.md`, `configs/sweeps/pi-slerp-hand-held-rest.md`). On a
+    /// fixed-wing stream without an airspeed it declares rest in calm, straight cruise and learns
+    /// the slow turn rate there as gyro bias: use the fixed-wing set there.
     pub fn hand_held() -> Self {
         Self {
             gains: Gains::TimeConstants { tau_s: 150.0, bias_tau_s: 300.0 },
@@ -461,6 +467,7 @@ impl PiSlerpParams {
             rest: Some(RestDetection {
                 needs_airspeed: false,
                 heading_at_rest: true,
+                bias_tau_s: 4.0,
                 ..RestDetection::quick()
             }),
             coarse_gyro: None,
