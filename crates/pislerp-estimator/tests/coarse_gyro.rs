@@ -78,6 +78,8 @@ fn the_consumer_set_is_the_coarse_gains() {
     assert_eq!(p.heading_tau_s, Some(c.heading_tau_s));
     assert_eq!(p.rate_gain_ref_deg_s, Some(c.rate_gain_ref_deg_s));
     assert_eq!(p.rest.map(|r| (r.tau_s, r.bias_tau_s)), Some((c.rest_tau_s, c.rest_bias_tau_s)));
+    assert_eq!(p.mag_bias_turn_deg, Some(c.mag_bias_turn_deg));
+    assert_eq!(p.mag_bias_from_start, c.mag_bias_from_start);
 }
 
 /// Coarse gains whose integral outruns their loop are refused, naming both keys.
@@ -96,6 +98,15 @@ fn unstable_coarse_gains_are_refused() {
         };
         let e = PiSlerp::<f64>::new(p, 0.01, Initialisation::FirstSample).unwrap_err();
         assert_eq!(e.name, "coarse_gyro.min_bias_deg_s");
+        let p = PiSlerpParams {
+            coarse_gyro: Some(CoarseGyro { mag_bias_turn_deg: bad, ..CoarseGyro::default() }),
+            ..PiSlerpParams::fixed_wing()
+        };
+        let e = PiSlerp::<f64>::new(p, 0.01, Initialisation::FirstSample).unwrap_err();
+        assert_eq!(e.name, "coarse_gyro.mag_bias_turn_deg");
+        let p = PiSlerpParams { mag_bias_turn_deg: Some(bad), ..PiSlerpParams::fixed_wing() };
+        let e = PiSlerp::<f64>::new(p, 0.01, Initialisation::FirstSample).unwrap_err();
+        assert_eq!(e.name, "mag_bias_turn_deg");
     }
 }
 

@@ -28,6 +28,10 @@ use crate::error::{ConfigError, positive};
 /// bias (on the paper flight without the centripetal correction, judging every correction took
 /// the total error from 2.7 to 56 deg). Either set keeps the loop's stability condition
 /// ([`Gains::TimeConstants`], checked for both when the filter is built).
+///
+/// The switch also changes the magnetometer-bias loop: its heading-ambiguous part is learnt per
+/// degree turned (`mag_bias_turn_deg`), and at the switch it starts again from the offset of the
+/// start attitude (`mag_bias_from_start`); the loop of the filter's own gains is unchanged.
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(deny_unknown_fields))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CoarseGyro {
@@ -54,6 +58,20 @@ pub struct CoarseGyro {
     /// Bias time constant at rest, s (default 2: a consumer gyro's bias is learnt within seconds
     /// on the ground), as [`RestDetection::bias_tau_s`].
     pub rest_bias_tau_s: f64,
+    /// Heading turn over which the magnetometer-bias loop learns its heading-ambiguous part,
+    /// deg (default 720), as [`PiSlerpParams::mag_bias_turn_deg`]. With a consumer gyro the
+    /// heading error persists for tens of seconds and the loop at `mag_bias_tau_s` took it for
+    /// offset in every straight leg (`climbs-tromso` of the flight family: 20-40 deg of yaw
+    /// error in its first straight 150 s). 360-2880 were measured; 720 has the lowest consumer
+    /// tuning median (`configs/sweeps/family.md`).
+    pub mag_bias_turn_deg: f64,
+    /// Whether the switch, when it first turns on, sets the magnetometer-bias estimate to the
+    /// offset that made the loop's first reading agree with the filter's attitude then (default
+    /// true), as [`PiSlerpParams::mag_bias_from_start`]. The first reading is the one taken
+    /// with the start attitude, before the filter's own gains let a consumer gyro drift; what
+    /// the loop learnt since is dropped. Taken once, at the first switch; a filter whose switch
+    /// never turns on (a Table 1 gyro) keeps its own estimate, bit for bit.
+    pub mag_bias_from_start: bool,
 }
 
 impl Default for CoarseGyro {
@@ -67,6 +85,8 @@ impl Default for CoarseGyro {
             error_gain_ref_deg: 2.0,
             rest_tau_s: 0.5,
             rest_bias_tau_s: 2.0,
+            mag_bias_turn_deg: 720.0,
+            mag_bias_from_start: true,
         }
     }
 }
@@ -84,6 +104,8 @@ impl CoarseGyro {
                 bias_tau_s: self.rest_bias_tau_s,
                 ..r
             }),
+            mag_bias_turn_deg: Some(self.mag_bias_turn_deg),
+            mag_bias_from_start: self.mag_bias_from_start || params.mag_bias_from_start,
             coarse_gyro: None,
             ..*params
         }
@@ -93,6 +115,7 @@ impl CoarseGyro {
     /// parameter.
     pub(crate) fn validate(&self, params: &PiSlerpParams) -> Result<(), ConfigError> {
         positive("coarse_gyro.min_bias_deg_s", self.min_bias_deg_s)?;
+        positive("coarse_gyro.mag_bias_turn_deg", self.mag_bias_turn_deg)?;
         self.applied_to(params).validate()
     }
 }

@@ -24,7 +24,7 @@ use pislerp_quat::{Real, Vector3, exp, log};
 use super::adaptive_gain::adapted_gains;
 use super::air_motion::{air_velocity, airspeed_rate, given_flow, update_alpha};
 use super::coarse_gyro::coarse_gyro_on;
-use super::mag_bias::remove_mag_bias;
+use super::mag_bias::{MagBiasStep, heading_turn_fraction, remove_mag_bias};
 use super::mag_gate::mag_gate_accepts;
 use super::{Coefficients, Construction, HardIron, HardIronState, PiSlerp, PiSlerpState, flying};
 use crate::body_to_earth::BodyToEarth;
@@ -73,7 +73,7 @@ impl<R: Real> PiSlerp<R> {
             return self.keep_prediction(q_pred, status);
         };
         self.acc_bias_and_alpha(acc_ned, &r, gyr, &air, status.at_rest);
-        let mag_pair = self.magnetometer(sample, means.mag_nt, acc_ned, &r, gain_dt_s, &mut status);
+        let mag_pair = self.magnetometer(sample, &means, acc_ned, &r, gain_dt_s, &mut status);
         let Some(correction) = self.am_correction(acc_ned, mag_pair) else {
             return self.keep_prediction(q_pred, status);
         };
@@ -261,14 +261,15 @@ impl<R: Real> PiSlerp<R> {
 
     /// Stage 4, the magnetometer: the reference field (the sample's, else the filter's own from
     /// the first magnetometer reading), the magnetometer-bias loop against a given reference
-    /// (improvement, `mag_bias.rs`), and the magnetometer gate (`mag_gate.rs`, which sets
+    /// (improvement, `mag_bias.rs`; its heading-ambiguous part per degree turned, from the
+    /// interval's mean rate), and the magnetometer gate (`mag_gate.rs`, which sets
     /// `status.mag_rejected`). Returns the reading and the reference, both in the earth frame
     /// (`None`: no usable magnetometer; the correction then corrects tilt only).
     #[inline(always)]
     fn magnetometer(
         &mut self,
         sample: &Sample<R>,
-        mag: Option<R::Vec3>,
+        means: &IntervalMeans<R>,
         acc_ned: R::Vec3,
         r: &BodyToEarth<R::Vec3>,
         gain_dt_s: R,
@@ -278,8 +279,17 @@ impl<R: Real> PiSlerp<R> {
         let at_rest = status.at_rest;
         let given_ref = sample.mag_ref_ned_nt.filter(|m| usable(*m));
         let mag_ref = given_ref.or(self.state.own_mag_ref_ned);
-        let mag = match (mag, given_ref, coeffs.k_mag_bias) {
-            (Some(m), Some(g), Some(km)) => Some(remove_mag_bias(&mut self.state, m, g, r, km, at_rest)),
+        let mag = match (means.mag_nt, given_ref, coeffs.k_mag_bias) {
+            (Some(m), Some(g), Some(km)) => {
+                // The heading turned in this correction (the bias-corrected mean rate about the
+                // vertical), for the part of the offset a heading error looks like.
+                let k_turn = coeffs.inv_mag_bias_turn_rad.map(|inv| {
+                    let omega_ned = r.rotate_to_earth(means.gyr_rad_s + self.state.bias_correction_rad_s);
+                    heading_turn_fraction(omega_ned.z(), gain_dt_s, inv)
+                });
+                let step = MagBiasStep { k: km, k_turn, from_start: self.params.mag_bias_from_start };
+                Some(remove_mag_bias(&mut self.state, m, g, r, step, at_rest))
+            }
             (m, _, _) => m,
         };
         let mag_pair = match (mag.map(|m| r.rotate_to_earth(m)), mag_ref) {
@@ -377,6 +387,11 @@ impl<R: Real> PiSlerp<R> {
         );
         if on != self.state.coarse_gyro {
             self.state.coarse_gyro = on;
+            if let (true, true, Some(start)) =
+                (on, c.mag_bias_from_start, self.state.mag_bias_start_nt.take())
+            {
+                self.state.mag_bias_nt = start;
+            }
             self.coefficients = Coefficients::new(&self.active_params(), self.coefficients.dt_s.to_f64());
         }
     }

@@ -146,6 +146,8 @@ impl<R: Real> PiSlerp<R> {
             gyr_lp_rad_s: R::Vec3::ZERO,
             gyr_roughness_rad2_s2: R::ZERO,
             mag_bias_nt: R::Vec3::ZERO,
+            mag_bias_started: false,
+            mag_bias_start_nt: None,
             error_lp_ned_rad: R::Vec3::ZERO,
             since_correction_s: R::ZERO,
             acc_sum_m_s2: R::Vec3::ZERO,

@@ -351,6 +351,24 @@ pub struct PiSlerpParams {
     /// hard-iron sphere fit leaves (a fit needs readings spread over a sphere; level flight gives
     /// a circle).
     pub mag_bias_tau_s: Option<f64>,
+    /// Heading turn over which the magnetometer-bias loop learns the part of the residual that
+    /// a heading error also makes, deg (default: none, that part learns with `mag_bias_tau_s`
+    /// like the rest; the consumer set and the coarse-gyro switch: 720; paper: none). A heading error moves the reading along one body direction,
+    /// `R^T (down x m_ref)`; in straight flight a body-fixed offset along it cannot be told from
+    /// that error, and the loop at `mag_bias_tau_s` takes the attitude's error for offset. With
+    /// this set, that component of the residual enters with the fraction `x / (1 + x)`,
+    /// `x = |heading turned| / mag_bias_turn_deg`, so it is learnt per degree turned (and held in
+    /// straight flight); the two other components keep `mag_bias_tau_s` (`mag_bias.rs`).
+    pub mag_bias_turn_deg: Option<f64>,
+    /// Whether the magnetometer-bias loop starts at the offset that makes its first reading agree
+    /// with the filter's attitude (default: false; the consumer set: true; paper: false). The
+    /// first reading `m` with a reference gives `b = m - R^T m_ref` (limited like the loop's
+    /// estimate): with a given start attitude (`Initialisation::Given`) that is the whole
+    /// offset, the part along the heading-error direction included, which straight flight
+    /// cannot reveal later (`mag_bias.rs`); from a first-sample start the heading came from the
+    /// magnetometer and the estimate takes only what the heading did not absorb. A wrong given
+    /// attitude is taken as offset, to be unlearnt in turns.
+    pub mag_bias_from_start: bool,
     /// Heading correction time constant, s (default: none, the heading corrects with `tau_s` like
     /// the tilt; paper: none). The correction's earth-frame error is split into its tilt part
     /// (about the horizontal axes, from the accelerometer) and its heading part (about the
@@ -428,6 +446,8 @@ impl Default for PiSlerpParams {
             error_gain_tau_s: 30.0,
             error_gain_max_rate_deg_s: 5.0,
             mag_bias_tau_s: Some(60.0),
+            mag_bias_turn_deg: None,
+            mag_bias_from_start: false,
             acc_lowpass_tau_s: Some(4.0),
             acc_bias_tau_s: Some(200.0),
             max_dt_s: 0.5,
@@ -503,6 +523,7 @@ impl PiSlerpParams {
             rate_gain_ref_deg_s: None,
             error_gain_ref_deg: None,
             mag_bias_tau_s: None,
+            mag_bias_turn_deg: None,
             correction_interval_s: 0.0,
             correction_max_rotation_deg: f64::INFINITY,
             coarse_gyro: None,
@@ -552,6 +573,9 @@ impl PiSlerpParams {
         }
         if let Some(t) = self.mag_bias_tau_s {
             positive("mag_bias_tau_s", t)?;
+        }
+        if let Some(t) = self.mag_bias_turn_deg {
+            positive("mag_bias_turn_deg", t)?;
         }
         if let Some(t) = self.heading_tau_s {
             positive("heading_tau_s", t)?;
@@ -733,6 +757,9 @@ pub(crate) struct Coefficients<R> {
     pub error_gain_max_rate2: R,
     /// Step fraction of the magnetometer-bias loop (`None`: off).
     pub k_mag_bias: Option<R>,
+    /// `1 / mag_bias_turn_deg` in 1/rad (`None`: the heading-ambiguous part learns with
+    /// `k_mag_bias` too).
+    pub inv_mag_bias_turn_rad: Option<R>,
     /// Time between corrections, s (`correction_interval_s`).
     pub correction_interval_s: R,
     /// `correction_max_rotation_deg` in rad, squared (infinity: off).
@@ -802,6 +829,7 @@ impl<R: Real> Coefficients<R> {
             gravity_m_s2: R::from_f64(g),
             max_dt_s: R::from_f64(p.max_dt_s),
             k_mag_bias: p.mag_bias_tau_s.map(|t| R::from_f64(low_pass_fraction(dt_s, t))),
+            inv_mag_bias_turn_rad: p.mag_bias_turn_deg.map(|t| R::from_f64(1.0 / t.to_radians())),
             error_gain_max_rate2: R::from_f64(
                 p.error_gain_max_rate_deg_s.to_radians() * p.error_gain_max_rate_deg_s.to_radians(),
             ),

@@ -51,6 +51,13 @@ pub struct PiSlerpState<R: Real> {
     /// The magnetometer-bias estimate, body frame, the magnetometer's unit (with
     /// `mag_bias_tau_s`; zero otherwise).
     pub(crate) mag_bias_nt: R::Vec3,
+    /// Whether the magnetometer-bias loop has taken its first reading.
+    pub(crate) mag_bias_started: bool,
+    /// The offset that made the loop's first reading agree with the filter's attitude, body
+    /// frame, the magnetometer's unit, kept for the coarse-gyro switch
+    /// ([`CoarseGyro::mag_bias_from_start`](crate::CoarseGyro::mag_bias_from_start)) until it
+    /// turns on (`None`: not taken, or used).
+    pub(crate) mag_bias_start_nt: Option<R::Vec3>,
     /// The earth-frame error low-passed with `error_gain_tau_s`, rad (with `error_gain_ref_deg`;
     /// zero otherwise): how far the gyro has persistently fallen behind.
     pub(crate) error_lp_ned_rad: R::Vec3,
@@ -167,5 +174,6 @@ impl<R: Real> PiSlerpState<R> {
             && self.own_mag_ref_ned.is_none_or(|v| v.is_finite())
             && self.mag_gate_ref_ned.is_none_or(|v| v.is_finite())
             && self.hard_iron.is_none_or(|h| h.is_finite())
+            && self.mag_bias_start_nt.is_none_or(|v| v.is_finite())
     }
 }
