@@ -65,13 +65,16 @@ pub(super) fn remove_mag_bias<R: Real>(
     at_rest: bool,
 ) -> R::Vec3 {
     if !state.mag_bias_started {
+        state.mag_bias_started = true;
         let max = given_ref_ned.length() * R::TWO;
         let start = limit_length(m - r.rotate_to_body(given_ref_ned), max);
         state.mag_bias_start_nt = Some(start);
         if step.from_start {
             state.mag_bias_nt = start;
+            return m - start;
         }
-    } else if !at_rest {
+    }
+    if !at_rest {
         let residual = m - state.mag_bias_nt - r.rotate_to_body(given_ref_ned);
         let step = match step.k_turn {
             Some(kt) => split_step(residual, given_ref_ned, r, step.k, kt),
@@ -80,7 +83,6 @@ pub(super) fn remove_mag_bias<R: Real>(
         let max = given_ref_ned.length() * R::TWO;
         state.mag_bias_nt = limit_length(state.mag_bias_nt + step, max);
     }
-    state.mag_bias_started = true;
     m - state.mag_bias_nt
 }
 

@@ -512,6 +512,8 @@ mod tests {
                     | "hard_iron"
                     | "rest_needs_airspeed"
                     | "rest_heading_at_rest"
+                    | "mag_bias_from_start"
+                    | "coarse_gyro_mag_bias_from_start"
                     | "coarse_gyro" => toml::Value::Boolean(true),
                     "kp" => toml::Value::Float(0.01),
                     "ki" => toml::Value::Float(1e-6),
