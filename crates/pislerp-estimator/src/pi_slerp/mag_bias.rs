@@ -21,8 +21,8 @@
 //! `psi R^T (down x m_ref)`, along the body direction `d = R^T (-m_ref_e, m_ref_n, 0)` (NED
 //! components; `|d| = H`, the reference's horizontal norm). In straight flight `d` is fixed in
 //! the body and a body-fixed offset along it is indistinguishable from a heading error, while
-//! the two other components are not (the vertical is the accelerometer's, and the field's own
-//! direction is no rotation at all). The residual is split into its part along `d`,
+//! the two other components are not: a residual along the field cannot come from any rotation,
+//! and the third direction is that of a tilt error, which the accelerometer keeps small. The residual is split into its part along `d`,
 //! `p = d (residual . d) / H^2`, and the rest: the rest enters with the loop's time fraction
 //! `k`, `p` with the fraction of the heading turned, `k_turn = x / (1 + x)`, `x = |omega_z|
 //! dt / turn` (`omega_z` the bias-corrected rate about the earth's vertical, `dt` the time the
@@ -31,8 +31,16 @@
 //! change, in which the part a heading error makes, fixed in the earth frame, has turned
 //! through the body and averages out, and it is held in straight flight, where the heading
 //! correction then keeps the heading the offset learnt in the turns gives. Where the field has
-//! no horizontal part (`H^2` not above `1e-6 |m_ref|^2`, within 0.06 deg of a magnetic pole,
-//! where heading is undetermined anyway) the whole residual takes `k`.
+//! no horizontal part (`H^2` not above `1e-6 |m_ref|^2`: the field within 0.06 deg of the
+//! vertical, where heading is undetermined anyway) the whole residual takes `k`.
+//!
+//! **Started from the attitude** (`PiSlerpParams::mag_bias_from_start`,
+//! `CoarseGyro::mag_bias_from_start`). The first reading with a reference gives the offset that
+//! makes it agree with the filter's attitude then, `m - R^T m_ref` (limited like the estimate),
+//! kept in the state; with `mag_bias_from_start` it is the estimate from that reading on, and the
+//! coarse-gyro switch sets the estimate to it when it first turns on. With a given start
+//! attitude that is the whole offset, the heading part included, which straight flight cannot
+//! reveal; it also holds the soft iron's and misalignment's error at that attitude.
 
 use pislerp_quat::{Real, Vector3};
 
