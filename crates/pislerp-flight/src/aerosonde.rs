@@ -281,6 +281,20 @@ impl AircraftParams {
         u: &Controls,
     ) -> (DVec3, DVec3) {
         let air = AirData::from_body_velocity(v_air_body_m_s);
+        self.forces_moments_with_air(k, v_air_body_m_s, &air, omega_body_rad_s, u)
+    }
+
+    /// [`Self::forces_moments_k`] with the air data of `v_air_body_m_s` already computed
+    /// (`air` must be `AirData::from_body_velocity(v_air_body_m_s)`): the integrator computes it
+    /// once per state and gives the same value to the autopilot's measurements.
+    pub fn forces_moments_with_air(
+        &self,
+        k: &AeroConstants,
+        v_air_body_m_s: DVec3,
+        air: &AirData,
+        omega_body_rad_s: DVec3,
+        u: &Controls,
+    ) -> (DVec3, DVec3) {
         let va = air.airspeed_m_s;
         let va_damp = va.max(MIN_AIRSPEED_FOR_DAMPING_M_S);
         let (alpha, beta) = (air.alpha_rad, air.beta_rad);

@@ -26,7 +26,7 @@
 
 use glam::{DMat3, DQuat, DVec3};
 
-use crate::aerosonde::{AeroConstants, AircraftParams, Controls, InertiaGammas};
+use crate::aerosonde::{AeroConstants, AirData, AircraftParams, Controls, InertiaGammas};
 use crate::earth;
 use crate::wind::{DrydenFilter, DrydenState};
 
@@ -105,12 +105,16 @@ pub fn gravity_at(x: &State, u: &StepInputs) -> f64 {
     u.gravity_const_m_s2.unwrap_or_else(|| earth::normal_gravity_m_s2(x[LAT], x[ALT]))
 }
 
-/// What the outputs need at a state: rotation matrix, air-relative body velocity, force and moment.
+/// What the outputs need at a state: rotation matrix, air-relative body velocity and its air
+/// data, force and moment.
 pub struct Kinetics {
     /// Body -> NED rotation.
     pub r: DMat3,
     /// Air-relative velocity in body axes (m/s).
     pub v_air_body_m_s: DVec3,
+    /// Airspeed, angle of attack and sideslip of `v_air_body_m_s` (computed once, for the forces
+    /// and the autopilot's measurements).
+    pub air: AirData,
     /// Aero + propulsion force, body (N).
     pub force_body_n: DVec3,
     /// Moment, body (N m).
@@ -130,8 +134,9 @@ pub fn kinetics(p: &AircraftParams, x: &State, u: &StepInputs) -> Kinetics {
     let dry: DrydenState = [x[DRYDEN], x[DRYDEN + 1], x[DRYDEN + 2], x[DRYDEN + 3], x[DRYDEN + 4]];
     let gust = u.dryden.gust_body_m_s(&dry);
     let v_air = r.transpose_mul_vec3(vec_at(x, VEL) - u.wind_ned_m_s) - gust;
-    let (f, m) = p.forces_moments_k(&u.aero, v_air, vec_at(x, OMEGA), &actuators_of(x));
-    Kinetics { r, v_air_body_m_s: v_air, force_body_n: f, moment_body_n_m: m }
+    let air = AirData::from_body_velocity(v_air);
+    let (f, m) = p.forces_moments_with_air(&u.aero, v_air, &air, vec_at(x, OMEGA), &actuators_of(x));
+    Kinetics { r, v_air_body_m_s: v_air, air, force_body_n: f, moment_body_n_m: m }
 }
 
 /// Time derivative of the state.

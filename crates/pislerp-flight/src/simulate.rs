@@ -15,7 +15,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-use crate::aerosonde::{AirData, AircraftParams};
+use crate::aerosonde::AircraftParams;
 use crate::autopilot::{Autopilot, Commands, Gains, Measured, wrap_pi};
 use crate::dynamics::{self, ACT, ALT, LAT, LON, OMEGA, QUAT, State, StepInputs, VEL};
 use crate::earth;
@@ -447,7 +447,7 @@ impl Flight {
         let omega = dynamics::vec_at(&self.x, OMEGA);
         let u_prev = self.inputs(dynamics::actuators_of(&self.x), [0.0; 3]);
         let kin0 = dynamics::kinetics(&self.p, &self.x, &u_prev);
-        let air = AirData::from_body_velocity(kin0.v_air_body_m_s);
+        let air = kin0.air;
         let g = self.gravity();
         // Course of the current state (computed at the end of the previous step).
         let chi = self.last_course_rad;
