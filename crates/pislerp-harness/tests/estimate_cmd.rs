@@ -210,10 +210,10 @@ fn bad_inputs_give_one_clear_line() {
         o,
     ]);
     assert!(err.contains("tau_s"), "{err}");
-    // Output directory that does not exist.
-    let err =
-        run_err(&["estimate", "--input", i, "--estimator", "pi-slerp", "--out", "/nonexistent/dir/e.csv"]);
-    assert!(err.contains("/nonexistent/dir/e.csv"), "{err}");
+    // Output folder that cannot be created: under a regular file (the input).
+    let blocked = format!("{i}/dir/e.csv");
+    let err = run_err(&["estimate", "--input", i, "--estimator", "pi-slerp", "--out", &blocked]);
+    assert!(err.contains(&blocked) && err.contains("--out: cannot create its folder"), "{err}");
 }
 
 #[test]

@@ -29,7 +29,7 @@ use crate::error::CliError;
 use crate::estimation::drive::run_estimator;
 use crate::estimation::estimators::EstimatorSpec;
 use crate::io::table::{Align, Table};
-use crate::io::{check_distinct, read_toml, write_json};
+use crate::io::{check_distinct, create_parent_dir, read_toml, write_json};
 use crate::scenario::check_labels;
 
 /// The estimators scored when neither `--estimator` nor `--config` chooses.
@@ -155,6 +155,7 @@ pub fn run(args: &BroadArgs) -> Result<(), CliError> {
     inputs.push(("DIR/trials.json", &trials_json));
     inputs.extend(args.config.as_deref().map(|c| ("--config", c)));
     check_distinct(&inputs, &[("--out", &args.out)])?;
+    create_parent_dir(&args.out, "--out")?;
     let groups = read_groups(&args.dir)?;
     let labels: Vec<String> = specs.iter().map(EstimatorSpec::label).collect();
     let mut per_trial: Vec<(String, Vec<BroadScore>)> = Vec::with_capacity(files.len());

@@ -9,7 +9,9 @@ use crate::estimation::drive::{run_estimator, unusable_airspeed_rows};
 use crate::estimation::estimators::EstimatorSpec;
 use crate::estimation::scoring::{TimeWindow, score};
 use crate::io::stream::read_stream_file;
-use crate::io::{OutputFile, check_distinct, one_line, read_toml, write_atomically};
+use crate::io::{
+    OutputFile, check_distinct, create_output_dir, create_parent_dir, one_line, read_toml, write_atomically,
+};
 use crate::report::error_table::error_table;
 use crate::report::output::{Summary, write_estimates_at};
 use crate::scenario::reference::{FieldConfig, reference_field};
@@ -67,6 +69,9 @@ pub fn run(args: &EstimateArgs) -> Result<(), CliError> {
     let mut outputs = vec![("--out", args.out.as_path())];
     outputs.extend(args.summary.as_deref().map(|s| ("--summary", s)));
     check_distinct(&inputs, &outputs)?;
+    for (option, path) in &outputs {
+        create_parent_dir(path, option)?;
+    }
     let (spec, field) = spec_from(args)?;
     let stream = read_stream_file(&args.input, args.skip_bad_rows)?;
     for p in &stream.skipped {
@@ -133,8 +138,7 @@ pub fn run(args: &EstimateArgs) -> Result<(), CliError> {
         summary.write(summary_path)?;
     }
     if let (Some(dir), Some(s)) = (&args.plots, &scored) {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::new(format!("{}: cannot create: {e}", dir.display())))?;
+        create_output_dir(dir, "--plots")?;
         crate::report::plots::write_error_plots(dir, &stream.rows, &[(run.label.as_str(), s)])?;
     } else if let Some(dir) = &args.plots {
         return Err(CliError::new(format!(

@@ -24,7 +24,7 @@ use crate::estimation::drive::run_estimator;
 use crate::estimation::estimators::EstimatorSpec;
 use crate::estimation::metrics::AxisValues;
 use crate::io::progress::Progress;
-use crate::io::{check_distinct, write_atomically};
+use crate::io::{check_distinct, create_output_dir, write_atomically};
 use crate::scenario::LoadedConfig;
 
 /// One flight's scores over its runs: per estimator, per run, the RMSE per axis, deg.
@@ -80,8 +80,7 @@ pub fn run(args: &FamilyArgs) -> Result<(), CliError> {
         .collect();
     let aggregates = aggregates(&results, &labels);
     print!("{}", report::table(&results, &labels, &aggregates));
-    std::fs::create_dir_all(&out)
-        .map_err(|e| CliError::new(format!("{}: cannot create the output directory: {e}", out.display())))?;
+    create_output_dir(&out, "--out")?;
     let wall_s = started.elapsed().as_secs_f64();
     let summary = report::summary_json(&args.family, runs, &labels, &results, &aggregates, wall_s);
     let path = summary_path;

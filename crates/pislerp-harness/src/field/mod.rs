@@ -18,7 +18,7 @@ use pislerp_igrf::{FieldElements, FieldEvaluator, GeodeticPoint, GeomagError, Ge
 use crate::CliError;
 use crate::cli::FieldArgs;
 use crate::io::limits::{MAX_DATA_INPUT_BYTES, check_input_file};
-use crate::io::{check_distinct, replace_atomically};
+use crate::io::{check_distinct, create_parent_dir, replace_atomically};
 
 /// Columns appended to the output CSV, in order.
 pub const OUTPUT_COLUMNS: [&str; 7] =
@@ -43,6 +43,7 @@ pub fn run(args: &FieldArgs) -> Result<(), CliError> {
                 .transpose()?;
             check_distinct(&[("--points", input.as_path())], &[("--out", out.as_path())])?;
             check_input_file(input, MAX_DATA_INPUT_BYTES)?;
+            create_parent_dir(out, "--out")?;
             // Written beside the output and renamed into place: a failed or interrupted run leaves
             // the previous output as it was. Errors name the output, not its temporary file.
             let rows = replace_atomically(out, |tmp| {

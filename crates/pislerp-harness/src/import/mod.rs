@@ -20,7 +20,7 @@ use crate::cli::ImportCommand;
 use crate::error::CliError;
 use crate::estimation::drive::nominal_dt_s;
 use crate::io::stream::{StreamRow, write_stream};
-use crate::io::write_atomically;
+use crate::io::{create_parent_dir, write_atomically};
 use sensor_log::Window;
 
 /// Runs `pislerp import ulog` or `pislerp import csv`.
@@ -58,6 +58,7 @@ pub fn run(command: &ImportCommand) -> Result<(), CliError> {
 }
 
 fn write_rows(out: &Path, rows: &[StreamRow]) -> Result<(), CliError> {
+    create_parent_dir(out, "--out")?;
     write_atomically(out, |w| write_stream(rows, w))
 }
 

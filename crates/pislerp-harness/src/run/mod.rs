@@ -13,7 +13,7 @@ use crate::cli::RunArgs;
 use crate::error::CliError;
 use crate::estimation::drive::{EstimatorRun, unusable_airspeed_rows};
 use crate::io::progress::Progress;
-use crate::io::{OutputFile, check_distinct, clean_leftover_temps, write_atomically};
+use crate::io::{OutputFile, check_distinct, clean_leftover_temps, create_output_dir, write_atomically};
 use crate::report::error_table::error_table;
 use crate::report::output::{Summary, write_estimates_at};
 use crate::report::plots::PLOT_FILES;
@@ -79,8 +79,7 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let outputs: Vec<(&str, &std::path::Path)> =
         paths.iter().map(|p| ("an output of --out", p.as_path())).collect();
     check_distinct(&inputs, &outputs)?;
-    std::fs::create_dir_all(out)
-        .map_err(|e| CliError::new(format!("{}: cannot create the output directory: {e}", out.display())))?;
+    create_output_dir(out, "--out")?;
     clean_leftover_temps(out);
     let n_runs = cfg.config.run.runs;
     let progress = Progress::new(u64::from(n_runs), "flight, sensors, estimators");

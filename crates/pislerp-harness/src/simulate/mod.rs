@@ -3,7 +3,7 @@
 use crate::cli::SimulateArgs;
 use crate::error::CliError;
 use crate::io::stream::write_stream_at;
-use crate::io::{check_distinct, write_atomically};
+use crate::io::{check_distinct, create_parent_dir, write_atomically};
 use crate::scenario::load_config;
 
 /// Runs the command.
@@ -14,6 +14,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     let plan = cfg.plan_path();
     inputs.extend(plan.as_deref().map(|p| ("[flight] plan", p)));
     check_distinct(&inputs, &[("--out", &args.out)])?;
+    create_parent_dir(&args.out, "--out")?;
     let scenario = cfg.scenario(0)?;
     write_atomically(&args.out, |w| write_stream_at(&scenario.rows, w, args.precision))?;
     println!(

@@ -45,7 +45,9 @@ use crate::estimation::estimators::EstimatorSpec;
 use crate::io::limits::MAX_SWEEP_RUNS;
 use crate::io::progress::Progress;
 use crate::io::table::{Align, Table};
-use crate::io::{OutputFile, check_distinct, clean_leftover_temps, replace_atomically, write_atomically};
+use crate::io::{
+    OutputFile, check_distinct, clean_leftover_temps, create_output_dir, replace_atomically, write_atomically,
+};
 use crate::scenario::{LoadedConfig, load_config};
 use crate::sweep::grid::{Grid, value_text};
 use crate::sweep::result::SweepResult;
@@ -116,8 +118,7 @@ pub fn run(args: &SweepArgs) -> Result<(), CliError> {
         .collect();
     inputs.extend(trials.iter().map(|p| ("a BROAD trial", p.as_path())));
     check_distinct(&inputs, &outputs.each_ref().map(|p| ("an output of --out", p.as_path())))?;
-    std::fs::create_dir_all(&out)
-        .map_err(|e| CliError::new(format!("{}: cannot create the output directory: {e}", out.display())))?;
+    create_output_dir(&out, "--out")?;
     clean_leftover_temps(&out);
     let groups = match &grid.data.broad {
         Some(dir) => read_groups(dir)?,
