@@ -60,9 +60,10 @@ pub struct CoarseGyro {
     pub rest_bias_tau_s: f64,
     /// Accelerometer-bias time constant, s (default 200), as [`PiSlerpParams::acc_bias_tau_s`]
     /// (when the filter's own set has that estimate on): a consumer accelerometer's bias of
-    /// 0.05 m/s^2 is 0.3 deg of tilt, worth learning in turns. The flight family's consumer
-    /// median is 4.2 deg with 200 s or 800 s; the independent `aggressive_canberra_consumer`
-    /// stream scores 3.3 deg with 200 s, 4.0 with 800 s (`configs/sweeps/family.md`).
+    /// 0.05 m/s^2 is 0.3 deg of tilt, worth learning in turns. With 800 s instead, the flight
+    /// family's consumer flights score 2.709 / 5.539 (tuning, median / worst) against 2.677 /
+    /// 5.320 deg, and the independent `aggressive_canberra_consumer` stream 3.43 against 2.48 deg
+    /// (`configs/sweeps/family.md`).
     pub acc_bias_tau_s: f64,
     /// Heading turn over which the magnetometer-bias loop learns its heading-ambiguous part,
     /// deg (default 720), as [`PiSlerpParams::mag_bias_turn_deg`]. With a consumer gyro the
