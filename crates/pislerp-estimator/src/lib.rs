@@ -60,8 +60,8 @@ pub use input::{MAX_GYRO_RAD_S, STANDARD_GRAVITY_M_S2};
 pub use madgwick::{Madgwick, MadgwickParams};
 pub use mahony::{Mahony, MahonyParams};
 pub use pi_slerp::{
-    CoarseGyro, Construction, Gains, GyroStep, HardIron, MagGate, PiSlerp, PiSlerpParams, PiSlerpState,
-    RestDetection,
+    CoarseGyro, Construction, Gains, GyroStep, HardIron, HeadingTrust, MagCalibration, MagGate, PiSlerp,
+    PiSlerpParams, PiSlerpState, RestDetection,
 };
 pub use sample::{FlowAngles, Sample, Status};
 pub use vector_attitude::{

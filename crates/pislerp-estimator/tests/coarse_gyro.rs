@@ -17,7 +17,7 @@ fn given(q: DQuat) -> Initialisation<DQuat> {
 /// A consumer gyro's bias (0.3 deg/s per axis) in a slow turn at 25 m/s: the bias estimate
 /// crosses the switch's 0.01 deg/s within the first minute and the coarse gains take over, for
 /// good. (On this synthetic turn, exact readings but for the bias, they do not do better than the
-/// fixed-wing gains, 3.7 against 2.8 deg in the last minute: the gain is on the flight family's
+/// fixed-wing gains, 3.99 against 2.87 deg in the last minute: the gain is on the flight family's
 /// consumer flights, whose scale, misalignment and hard-iron errors the slow loop lets grow,
 /// `configs/sweeps/family.md`.)
 #[test]
@@ -44,9 +44,20 @@ fn a_consumer_bias_switches_to_the_coarse_gains() {
     let at = at.expect("the coarse gains never took over");
     assert!(at < 60.0, "switched after {at} s");
     assert!(still_on, "switched back");
-    let (without, never, _) =
-        late_rms_deg(PiSlerpParams { coarse_gyro: None, ..PiSlerpParams::fixed_wing() });
+    // The switch turned on before the magnetometer calibration's start: the loop corrected
+    // throughout, exactly as without the calibration.
+    let (no_calibration, _, _) =
+        late_rms_deg(PiSlerpParams { mag_calibration: None, ..PiSlerpParams::fixed_wing() });
+    assert_eq!(with, no_calibration);
+    // The control: no switch (and no calibration, which relies on the switch to keep a
+    // consumer gyro's drift out of its fit).
+    let (without, never, _) = late_rms_deg(PiSlerpParams {
+        coarse_gyro: None,
+        mag_calibration: None,
+        ..PiSlerpParams::fixed_wing()
+    });
     assert_eq!(never, None);
+    eprintln!("last minute: {with} deg with the switch, {without} without");
     assert!(with < 5.0 && without < 5.0, "last minute: {with} deg with the switch, {without} without");
 }
 

@@ -34,6 +34,10 @@ fn integral_removes_a_constant_gyro_bias() {
         error_gain_ref_deg: None,
         // The rate gain reads the bias as rotation: off, so the steady error below is `|b| tau`.
         rate_gain_ref_deg_s: None,
+        mag_calibration: None,
+        // The heading's trust in the start slows the heading integral once the error is within
+        // the magnetometer's: `tests/heading_trust.rs` has the bias with it on.
+        heading_trust: None,
         ..PiSlerpParams::default()
     };
     let mut f = PiSlerp::<f64>::new(params, 1.0 / 60.0, given(q0)).unwrap();
@@ -125,6 +129,7 @@ fn time_constant_gains_do_not_depend_on_the_sample_rate() {
         acc_bias_tau_s: None,
         error_gain_ref_deg: None,
         mag_bias_tau_s: None,
+        mag_calibration: None,
         ..PiSlerpParams::default()
     };
     let (e60, e240) = (errors_at_10s(60.0, tc), errors_at_10s(240.0, tc));
@@ -222,6 +227,8 @@ fn gate_judges_the_low_passed_accelerometer_under_vibration() {
             // Every reading into the low-pass (a correction every 6th sample would see one phase
             // of this Nyquist-rate shaking only).
             correction_interval_s: 0.0,
+            // The gate alone: the heading's trust in the start would hold part of the correction.
+            heading_trust: None,
             ..PiSlerpParams::default()
         };
         let mut f = PiSlerp::<f64>::new(params, 1.0 / 60.0, given(start)).unwrap();
@@ -249,6 +256,9 @@ fn mag_gate_rejects_a_disturbed_field_and_keeps_heading() {
         gains: TAU_20_S,
         mag_gate: Some(MagGate::default()),
         rest: None,
+        // Without the gate the disturbance must turn the heading: the trust in the given start
+        // would hold it for these 5 s.
+        heading_trust: None,
         ..PiSlerpParams::default()
     };
     let mut f = PiSlerp::<f64>::new(params, 1.0 / 60.0, given(q)).unwrap();
@@ -288,6 +298,7 @@ fn mag_gate_adopts_a_field_that_persists_past_the_rejection_limit() {
             mag_gate: Some(MagGate { max_rejection_s, ..MagGate::default() }),
             rest: None,
             mag_bias_tau_s: None,
+            mag_calibration: None,
             // Every sample's gate decision in its flags.
             correction_interval_s: 0.0,
             ..PiSlerpParams::default()
@@ -341,8 +352,13 @@ fn hard_iron_fit_recovers_heading_under_an_offset_larger_than_the_field() {
     let offset = DVec3::new(30_000.0, -12_000.0, 20_000.0);
     let samples = tumbling(900.0, offset);
     let final_error_deg = |hard_iron: Option<HardIron>| {
-        let params =
-            PiSlerpParams { gains: TAU_20_S, hard_iron, mag_bias_tau_s: None, ..PiSlerpParams::default() };
+        let params = PiSlerpParams {
+            gains: TAU_20_S,
+            hard_iron,
+            mag_bias_tau_s: None,
+            mag_calibration: None,
+            ..PiSlerpParams::default()
+        };
         let mut f = PiSlerp::<f64>::new(params, 0.01, given(samples[0].1)).unwrap();
         let err = run(&mut f, &samples);
         let last_100_s = &err[err.len() - 10_000..];
@@ -425,6 +441,9 @@ fn angle_of_attack_is_estimated_in_a_turn_without_flow_angles() {
             // These gains, not the coarse-gyro switch's: the estimate's first minutes tilt the
             // attitude, and the integral takes part of that for a bias above the switch's.
             coarse_gyro: None,
+            // The estimate alone: the trust in the given start holds part of the early heading
+            // correction, which the estimate's first minutes couple into tilt.
+            heading_trust: None,
             ..PiSlerpParams::default()
         };
         let mut f = PiSlerp::<f64>::new(p, 1.0 / 60.0, given(att)).unwrap();
@@ -686,6 +705,9 @@ fn rate_dependent_gain_keeps_up_with_a_gyro_scale_error_during_rotation() {
             error_gain_ref_deg: None,
             hard_iron: None,
             rest: None,
+            // The magnetometer calibration fits the attitude errors of this tumble for
+            // calibration (12.5 deg with it, 8.5 without): off.
+            mag_calibration: None,
             ..PiSlerpParams::default()
         };
         let mut f = PiSlerp::<f64>::new(params, 0.01, given(samples[0].1)).unwrap();
@@ -694,6 +716,7 @@ fn rate_dependent_gain_keeps_up_with_a_gyro_scale_error_during_rotation() {
     };
     let fixed = rms_last_100_s_deg(None);
     let scaled = rms_last_100_s_deg(Some(20.0));
+    eprintln!("rate-dependent {scaled} deg vs fixed {fixed} deg");
     assert!(scaled < 0.5 * fixed, "rate-dependent {scaled} deg vs fixed {fixed} deg");
     // About the drift (0.5 % of ~0.5 rad/s) times the shortened time constant (~60 s): ~8 deg.
     assert!(scaled < 12.0, "{scaled} deg");
@@ -721,6 +744,7 @@ fn mag_bias_loop_learns_a_body_fixed_offset_and_removes_its_heading_error() {
             mag_bias_tau_s,
             hard_iron: None,
             mag_gate: None,
+            mag_calibration: None,
             ..PiSlerpParams::default()
         };
         let mut f = PiSlerp::<f64>::new(params, 0.01, given(samples[0].1)).unwrap();
@@ -763,6 +787,7 @@ fn error_gain_speeds_up_against_a_gyro_bias_the_slow_loop_cannot_follow() {
             rest: None,
             acc_bias_tau_s: None,
             mag_bias_tau_s: None,
+            mag_calibration: None,
             ..PiSlerpParams::default()
         };
         let mut f = PiSlerp::<f64>::new(params, 1.0 / 60.0, given(q0)).unwrap();

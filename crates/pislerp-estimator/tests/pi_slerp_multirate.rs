@@ -225,10 +225,11 @@ fn the_integral_removes_a_gyro_bias_at_every_interval_in_the_same_time() {
             gains: fast,
             rest: None,
             acc_bias_tau_s: None,
-            // The loop alone (the error-dependent speed-up and the magnetometer-bias loop, which
-            // on a still body takes part of a heading error for an offset, off).
+            // The loop alone (the error-dependent speed-up, the magnetometer-bias loop and the
+            // calibration, which on a still body take part of a heading error for an offset, off).
             error_gain_ref_deg: None,
             mag_bias_tau_s: None,
+            mag_calibration: None,
             correction_interval_s: interval_s,
             ..PiSlerpParams::default()
         };

@@ -115,6 +115,8 @@ impl CoarseGyro {
             acc_bias_tau_s: params.acc_bias_tau_s.map(|_| self.acc_bias_tau_s),
             mag_bias_turn_deg: Some(self.mag_bias_turn_deg),
             mag_bias_from_start: self.mag_bias_from_start || params.mag_bias_from_start,
+            mag_calibration: None,
+            heading_trust: None,
             coarse_gyro: None,
             ..*params
         }

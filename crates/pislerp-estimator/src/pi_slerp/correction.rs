@@ -25,10 +25,12 @@ use super::adaptive_gain::adapted_gains;
 use super::air_motion::{air_velocity, airspeed_rate, given_flow, update_alpha};
 use super::coarse_gyro::coarse_gyro_on;
 use super::mag_bias::{MagBiasStep, heading_turn_fraction, remove_mag_bias};
+use super::mag_calibration::calibrate;
 use super::mag_gate::mag_gate_accepts;
 use super::{Coefficients, Construction, HardIron, HardIronState, PiSlerp, PiSlerpState, flying};
 use crate::body_to_earth::BodyToEarth;
 use crate::centripetal::corrected_acc;
+use crate::estimator::Initialisation;
 use crate::init::{acc_ref_ned, initial_attitude};
 use crate::input::{Checked, usable};
 use crate::length_limit::limit_length;
@@ -280,15 +282,29 @@ impl<R: Real> PiSlerp<R> {
         let given_ref = sample.mag_ref_ned_nt.filter(|m| usable(*m));
         let mag_ref = given_ref.or(self.state.own_mag_ref_ned);
         let mag = match (means.mag_nt, given_ref, coeffs.k_mag_bias) {
-            (Some(m), Some(g), Some(km)) => {
-                // The heading turned in this correction (the bias-corrected mean rate about the
-                // vertical), for the part of the offset a heading error looks like.
-                let k_turn = coeffs.inv_mag_bias_turn_rad.map(|inv| {
-                    let omega_ned = r.rotate_to_earth(means.gyr_rad_s + self.state.bias_correction_rad_s);
-                    heading_turn_fraction(omega_ned.z(), gain_dt_s, inv)
-                });
-                let step = MagBiasStep { k: km, k_turn, from_start: self.params.mag_bias_from_start };
-                Some(remove_mag_bias(&mut self.state, m, g, r, step, at_rest))
+            (Some(m), Some(g), km) => {
+                let in_use = self.state.mag_calibration.is_some_and(|c| c.in_use);
+                let calibration = coeffs.mag_calibration.map(|c| (c, gain_dt_s));
+                let looped = match km {
+                    Some(km) if !in_use || calibration.is_none() => {
+                        // The heading turned in this correction (the bias-corrected mean rate about the
+                        // vertical), for the part of the offset a heading error looks like.
+                        let k_turn = coeffs.inv_mag_bias_turn_rad.map(|inv| {
+                            let omega_ned =
+                                r.rotate_to_earth(means.gyr_rad_s + self.state.bias_correction_rad_s);
+                            heading_turn_fraction(omega_ned.z(), gain_dt_s, inv)
+                        });
+                        let step = MagBiasStep { k: km, k_turn, from_start: self.params.mag_bias_from_start };
+                        remove_mag_bias(&mut self.state, m, g, r, step, at_rest)
+                    }
+                    _ => m,
+                };
+                Some(match calibration {
+                    Some((c, dt_s)) => {
+                        calibrate(&mut self.state, m, g, r, c, dt_s, at_rest).unwrap_or(looped)
+                    }
+                    None => looped,
+                })
             }
             (m, _, _) => m,
         };
@@ -349,10 +365,22 @@ impl<R: Real> PiSlerp<R> {
         } else {
             adapted_gains(&mut self.state, e_ned, gyr, motion_corrected, coeffs)
         };
+        let trust = match (coeffs.heading_trust, self.initialisation) {
+            (Some(t), Initialisation::Given(_)) => {
+                let omega_ned = r.rotate_to_earth(gyr + self.state.bias_correction_rad_s);
+                self.state.heading_trust_elapsed_s += coeffs.dt_s;
+                self.state.heading_turned_rad += omega_ned.z().abs() * coeffs.dt_s;
+                let lp = &mut self.state.heading_trust_error_lp_ned_rad;
+                *lp = *lp + (e_ned - *lp) * t.k_error_lp;
+                let innovation_rad = lp.length();
+                t.factor(self.state.heading_trust_elapsed_s, self.state.heading_turned_rad, innovation_rad)
+            }
+            _ => R::ONE,
+        };
         let h = match (at_rest, coeffs.rest_heading) {
             (true, true) => R::ONE,
             (true, false) => R::ZERO,
-            _ => coeffs.heading_ratio,
+            _ => coeffs.heading_ratio * trust,
         };
         let mut c = self.state.bias_correction_rad_s + r.rotate_to_body(scale_z(e_ned, h * h)) * k_bias;
         if at_rest {

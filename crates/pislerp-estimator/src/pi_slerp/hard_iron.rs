@@ -27,6 +27,8 @@
 
 use pislerp_quat::{Real, Vector3};
 
+use crate::error::{ConfigError, positive};
+
 /// Hard-iron estimation parameters: the readings `m = m_true + c` lie on a sphere about the
 /// offset `c`; its centre is fitted by exponentially weighted least squares (`Cov(u) c = Cov(u, y)/2`
 /// with `u` the scaled reading and `y = |u|^2`) and used once the readings spread in every
@@ -61,6 +63,17 @@ impl Default for HardIron {
             sample_interval_s: 0.1,
             solve_interval_s: 1.0,
         }
+    }
+}
+
+impl HardIron {
+    /// Checks the parameters; `Err` names the first invalid one.
+    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
+        positive("hard_iron.window_s", self.window_s)?;
+        positive("hard_iron.min_spread", self.min_spread)?;
+        positive("hard_iron.max_residual", self.max_residual)?;
+        positive("hard_iron.sample_interval_s", self.sample_interval_s)?;
+        positive("hard_iron.solve_interval_s", self.solve_interval_s)
     }
 }
 

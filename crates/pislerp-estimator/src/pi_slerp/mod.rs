@@ -8,7 +8,9 @@ mod correction;
 #[cfg(test)]
 mod fast_path_tests;
 mod hard_iron;
+mod heading_trust;
 mod mag_bias;
+mod mag_calibration;
 mod mag_gate;
 mod params;
 mod state;
@@ -18,7 +20,8 @@ mod state_tests;
 pub use coarse_gyro::CoarseGyro;
 pub use hard_iron::HardIron;
 pub(crate) use hard_iron::HardIronState;
-pub use params::{Construction, Gains, GyroStep, MagGate, PiSlerpParams, RestDetection};
+pub use heading_trust::HeadingTrust;
+pub use params::{Construction, Gains, GyroStep, MagCalibration, MagGate, PiSlerpParams, RestDetection};
 pub use state::PiSlerpState;
 
 use params::Coefficients;
@@ -148,6 +151,10 @@ impl<R: Real> PiSlerp<R> {
             mag_bias_nt: R::Vec3::ZERO,
             mag_bias_started: false,
             mag_bias_start_nt: None,
+            mag_calibration: None,
+            heading_trust_elapsed_s: R::ZERO,
+            heading_turned_rad: R::ZERO,
+            heading_trust_error_lp_ned_rad: R::Vec3::ZERO,
             error_lp_ned_rad: R::Vec3::ZERO,
             since_correction_s: R::ZERO,
             acc_sum_m_s2: R::Vec3::ZERO,

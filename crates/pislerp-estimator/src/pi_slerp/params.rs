@@ -11,6 +11,7 @@ use crate::input::STANDARD_GRAVITY_M_S2;
 
 use super::coarse_gyro::CoarseGyro;
 use super::hard_iron::HardIron;
+use super::heading_trust::HeadingTrust;
 
 /// How the proportional and integral gains are given.
 #[cfg_attr(
@@ -378,6 +379,18 @@ pub struct PiSlerpParams {
     /// magnetometer and the estimate takes only what the heading did not absorb. A wrong given
     /// attitude is taken as offset, to be unlearnt in turns.
     pub mag_bias_from_start: bool,
+    /// The magnetometer calibration (default: on, [`MagCalibration::default`]; the hand-held,
+    /// consumer and paper sets and the coarse-gyro switch: none): a least-squares fit of the
+    /// reading's scale, soft-iron and misalignment errors and offset against the reference
+    /// field, which replaces the bias loop's offset `start_s` after the first reading
+    /// (`mag_calibration.rs`). Only when the samples carry a reference field.
+    pub mag_calibration: Option<MagCalibration>,
+    /// The heading's trust in a given start attitude (default: on, [`HeadingTrust::default`];
+    /// the hand-held, consumer and paper sets and the coarse-gyro switch: none): from a given
+    /// start (`Initialisation::Given`) the heading correction is scaled by
+    /// `sigma^2 / (sigma^2 + m^2)`, `sigma` how far the gyro's heading can have drifted since
+    /// the start and `m` the magnetometer heading's lasting error (`heading_trust.rs`).
+    pub heading_trust: Option<HeadingTrust>,
     /// Heading correction time constant, s (default: none, the heading corrects with `tau_s` like
     /// the tilt; paper: none). The correction's earth-frame error is split into its tilt part
     /// (about the horizontal axes, from the accelerometer) and its heading part (about the
@@ -457,6 +470,8 @@ impl Default for PiSlerpParams {
             mag_bias_tau_s: Some(60.0),
             mag_bias_turn_deg: None,
             mag_bias_from_start: false,
+            mag_calibration: Some(MagCalibration::default()),
+            heading_trust: Some(HeadingTrust::default()),
             acc_lowpass_tau_s: Some(4.0),
             acc_bias_tau_s: Some(800.0),
             max_dt_s: 0.5,
@@ -496,6 +511,8 @@ impl PiSlerpParams {
                 ..RestDetection::quick()
             }),
             acc_bias_tau_s: Some(200.0),
+            mag_calibration: None,
+            heading_trust: None,
             coarse_gyro: None,
             ..Self::default()
         }
@@ -537,6 +554,8 @@ impl PiSlerpParams {
             error_gain_ref_deg: None,
             mag_bias_tau_s: None,
             mag_bias_turn_deg: None,
+            mag_calibration: None,
+            heading_trust: None,
             correction_interval_s: 0.0,
             correction_max_rotation_deg: f64::INFINITY,
             coarse_gyro: None,
@@ -569,11 +588,7 @@ impl PiSlerpParams {
             positive("airspeed_rate_tau_s", t)?;
         }
         if let Some(h) = self.hard_iron {
-            positive("hard_iron.window_s", h.window_s)?;
-            positive("hard_iron.min_spread", h.min_spread)?;
-            positive("hard_iron.max_residual", h.max_residual)?;
-            positive("hard_iron.sample_interval_s", h.sample_interval_s)?;
-            positive("hard_iron.solve_interval_s", h.solve_interval_s)?;
+            h.validate()?;
         }
         if let Some(t) = self.acc_lowpass_tau_s {
             positive("acc_lowpass_tau_s", t)?;
@@ -589,6 +604,12 @@ impl PiSlerpParams {
         }
         if let Some(t) = self.mag_bias_turn_deg {
             positive("mag_bias_turn_deg", t)?;
+        }
+        if let Some(c) = &self.mag_calibration {
+            c.validate()?;
+        }
+        if let Some(t) = &self.heading_trust {
+            t.validate()?;
         }
         if let Some(t) = self.heading_tau_s {
             positive("heading_tau_s", t)?;
@@ -773,6 +794,10 @@ pub(crate) struct Coefficients<R> {
     /// `1 / mag_bias_turn_deg` in 1/rad (`None`: the heading-ambiguous part learns with
     /// `k_mag_bias` too).
     pub inv_mag_bias_turn_rad: Option<R>,
+    /// The magnetometer calibration's coefficients (`None`: none).
+    pub mag_calibration: Option<super::mag_calibration::MagCalibrationCoefficients<R>>,
+    /// The heading trust's coefficients (`None`: none).
+    pub heading_trust: Option<super::heading_trust::HeadingTrustCoefficients<R>>,
     /// Time between corrections, s (`correction_interval_s`).
     pub correction_interval_s: R,
     /// `correction_max_rotation_deg` in rad, squared (infinity: off).
@@ -843,6 +868,8 @@ impl<R: Real> Coefficients<R> {
             max_dt_s: R::from_f64(p.max_dt_s),
             k_mag_bias: p.mag_bias_tau_s.map(|t| R::from_f64(low_pass_fraction(dt_s, t))),
             inv_mag_bias_turn_rad: p.mag_bias_turn_deg.map(|t| R::from_f64(1.0 / t.to_radians())),
+            mag_calibration: super::mag_calibration::MagCalibrationCoefficients::new(p, dt_s),
+            heading_trust: super::heading_trust::HeadingTrustCoefficients::of(p, dt_s),
             error_gain_max_rate2: R::from_f64(
                 p.error_gain_max_rate_deg_s.to_radians() * p.error_gain_max_rate_deg_s.to_radians(),
             ),
@@ -893,5 +920,56 @@ mod tests {
             // Measured: 5.0e-6 (exact), 1.9e-5 (small rotations).
             assert!(worst < 4e-5, "{step:?}: norm off by {worst}");
         }
+    }
+}
+
+/// The magnetometer calibration of PI-SLERP ([`PiSlerpParams::mag_calibration`]): the reading
+/// modelled as `m = (I + E) m_b + c`, `m_b` the body-frame field the predicted attitude expects,
+/// `E` (scale, soft iron, misalignment) and `c` (offset) fitted by recursive least squares with
+/// exponential forgetting (the derivation: `pi_slerp/mag_calibration.rs`).
+///
+/// Why: at high dip a magnetometer misaligned by 0.5 deg about a horizontal body axis moves the
+/// heading by up to `0.5 tan(dip)` deg as the vehicle turns; the offset loop
+/// (`mag_bias_tau_s`) either lags that after every turn or, fast enough to follow it, takes the
+/// gyro's heading errors for offset. The fit tells the two apart by the attitudes its readings
+/// were taken at. What level flight cannot tell (a rotation about the vertical is a heading
+/// error) stays at the start's value. Chosen on the flight family's Table 1 tuning half
+/// (`configs/sweeps/family.md`).
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(deny_unknown_fields))]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MagCalibration {
+    /// Forgetting time constant of the fit, s (default 1800). Longer: more readings, slower to
+    /// follow a changed installation.
+    pub window_s: f64,
+    /// Prior variance of the matrix part, relative to the readings' noise (default 0.01: the
+    /// prior `E = 0` weighs as much as 100 readings, 30 s of corrections). Smaller: the matrix
+    /// is learnt more slowly, and the start's offset holds longer. (0.001 fits the family's
+    /// Table 1 flights better and the independent calm stream worse: the record.)
+    pub matrix_prior: f64,
+    /// Time from the first reading after which the fit's corrected reading replaces the bias
+    /// loop's, s (default 60). Meanwhile the fit learns and the loop corrects; a coarse-gyro
+    /// switch that turns on before then ([`PiSlerpParams::coarse_gyro`]) keeps the loop (the
+    /// fit's start, taken against a drifting consumer gyro's attitude, is not trusted); the
+    /// switch's gains have no calibration. Without the switch a consumer gyro's drift enters
+    /// the fit: on the synthetic turn of `tests/coarse_gyro.rs` (0.3 deg/s of bias, no switch)
+    /// the last minute's error is 8.8 deg with the calibration, 2.9 without. The fit trusts the
+    /// filter's attitude, so attitude errors that follow the attitude enter it too: a tumbling
+    /// body read by a gyro with a 0.5 % scale error (`tests/pi_slerp.rs`) ends at 12.5 deg
+    /// with it, 8.5 without.
+    pub start_s: f64,
+}
+
+impl Default for MagCalibration {
+    fn default() -> Self {
+        Self { window_s: 1800.0, matrix_prior: 0.01, start_s: 60.0 }
+    }
+}
+
+impl MagCalibration {
+    /// Checks the parameters; `Err` names the first invalid one.
+    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
+        positive("mag_calibration.window_s", self.window_s)?;
+        positive("mag_calibration.matrix_prior", self.matrix_prior)?;
+        non_negative("mag_calibration.start_s", self.start_s)
     }
 }

@@ -58,6 +58,14 @@ pub struct PiSlerpState<R: Real> {
     /// ([`CoarseGyro::mag_bias_from_start`](crate::CoarseGyro::mag_bias_from_start)) until it
     /// turns on (`None`: not taken, or used).
     pub(crate) mag_bias_start_nt: Option<R::Vec3>,
+    /// The magnetometer calibration's fit (`mag_calibration_window_s`; `None` until its first
+    /// reading).
+    pub(crate) mag_calibration: Option<super::mag_calibration::MagCalibrationState<R>>,
+    /// Time since a given start, s, and heading turned since, rad (`heading_trust`).
+    pub(crate) heading_trust_elapsed_s: R,
+    pub(crate) heading_turned_rad: R,
+    /// The earth-frame error low-passed for the trust's check, rad (`heading_trust`).
+    pub(crate) heading_trust_error_lp_ned_rad: R::Vec3,
     /// The earth-frame error low-passed with `error_gain_tau_s`, rad (with `error_gain_ref_deg`;
     /// zero otherwise): how far the gyro has persistently fallen behind.
     pub(crate) error_lp_ned_rad: R::Vec3,
@@ -175,5 +183,9 @@ impl<R: Real> PiSlerpState<R> {
             && self.mag_gate_ref_ned.is_none_or(|v| v.is_finite())
             && self.hard_iron.is_none_or(|h| h.is_finite())
             && self.mag_bias_start_nt.is_none_or(|v| v.is_finite())
+            && self.mag_calibration.is_none_or(|c| c.is_finite())
+            && self.heading_trust_elapsed_s.is_finite()
+            && self.heading_turned_rad.is_finite()
+            && self.heading_trust_error_lp_ned_rad.is_finite()
     }
 }

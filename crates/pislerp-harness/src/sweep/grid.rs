@@ -510,6 +510,8 @@ mod tests {
                     | "mag_gate"
                     | "rest"
                     | "hard_iron"
+                    | "mag_calibration"
+                    | "heading_trust"
                     | "rest_needs_airspeed"
                     | "rest_heading_at_rest"
                     | "mag_bias_from_start"
