@@ -31,8 +31,9 @@ use pislerp_quat::Real;
 
 use crate::error::{ConfigError, non_negative, positive};
 
-/// How far the heading trusts a given start attitude ([`PiSlerpParams::heading_trust`]
-/// (super::PiSlerpParams::heading_trust)): the gyro's and the magnetometer's heading errors.
+/// How far the heading trusts a given start attitude
+/// ([`PiSlerpParams::heading_trust`](super::PiSlerpParams::heading_trust)): the gyro's and the
+/// magnetometer's heading errors.
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(deny_unknown_fields))]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HeadingTrust {
@@ -93,11 +94,13 @@ impl<R: Real> HeadingTrustCoefficients<R> {
     pub(crate) fn new(t: &HeadingTrust, error_lp_tau_s: f64, dt_s: f64) -> Self {
         let noise = t.gyro_noise_deg_sqrt_s.to_radians();
         Self {
-            k_error_lp: R::from_f64(1.0 - (-dt_s / error_lp_tau_s).exp()),
+            k_error_lp: R::from_f64(1.0 - crate::math::exp(-dt_s / error_lp_tau_s)),
             noise_rad2_s: R::from_f64(noise * noise),
             bias_rad_s: R::from_f64(t.gyro_bias_deg_s.to_radians()),
             scale: R::from_f64(t.gyro_scale_error),
-            mag_rad2: R::from_f64(t.mag_heading_error_deg.to_radians().powi(2)),
+            mag_rad2: R::from_f64(
+                t.mag_heading_error_deg.to_radians() * t.mag_heading_error_deg.to_radians(),
+            ),
         }
     }
 
