@@ -74,8 +74,7 @@ pub(super) fn remove_mag_bias<R: Real>(
 ) -> R::Vec3 {
     if !state.mag_bias_started {
         state.mag_bias_started = true;
-        let max = given_ref_ned.length() * R::TWO;
-        let start = limit_length(m - r.rotate_to_body(given_ref_ned), max);
+        let start = reading_offset::<R>(m, given_ref_ned, r);
         state.mag_bias_start_nt = Some(start);
         if step.from_start {
             state.mag_bias_nt = start;
@@ -92,6 +91,14 @@ pub(super) fn remove_mag_bias<R: Real>(
         state.mag_bias_nt = limit_length(state.mag_bias_nt + step, max);
     }
     m - state.mag_bias_nt
+}
+
+/// The offset of reading `m` from the field `field_ned` seen at the attitude `r`
+/// (`m - R^T m_ref`), limited to twice the field's norm: where the offset loop and the
+/// magnetometer calibration start.
+#[inline]
+pub(super) fn reading_offset<R: Real>(m: R::Vec3, field_ned: R::Vec3, r: &BodyToEarth<R::Vec3>) -> R::Vec3 {
+    limit_length(m - r.rotate_to_body(field_ned), field_ned.length() * R::TWO)
 }
 
 /// The fraction `x / (1 + x)`, `x = |omega_z| dt_s inv_turn_rad`, of the heading turned in a

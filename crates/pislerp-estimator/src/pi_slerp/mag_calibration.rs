@@ -29,8 +29,8 @@
 use pislerp_quat::{Real, Vector3};
 
 use super::PiSlerpState;
+use super::mag_bias::reading_offset;
 use crate::body_to_earth::BodyToEarth;
-use crate::length_limit::limit_length;
 
 /// The calibration's coefficients for the time a correction covers.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,7 +76,7 @@ pub(crate) fn calibrate<R: Real>(
     let field_nt = field_ned.length();
     let m_b = r.rotate_to_body(field_ned);
     let fit = state.mag_calibration.get_or_insert_with(|| {
-        MagCalibrationState::start(limit_length(m - m_b, field_nt * R::TWO), c.matrix_prior, R::ONE)
+        MagCalibrationState::start(reading_offset::<R>(m, field_ned, r), c.matrix_prior, R::ONE)
     });
     if !at_rest {
         fit.update(m, m_b, field_nt, c.lambda, c.max_trace());
