@@ -368,12 +368,7 @@ impl<R: Real> PiSlerp<R> {
         let trust = match (coeffs.heading_trust, self.initialisation) {
             (Some(t), Initialisation::Given(_)) => {
                 let omega_ned = r.rotate_to_earth(gyr + self.state.bias_correction_rad_s);
-                self.state.heading_trust_elapsed_s += coeffs.dt_s;
-                self.state.heading_turned_rad += omega_ned.z().abs() * coeffs.dt_s;
-                let lp = &mut self.state.heading_trust_error_lp_ned_rad;
-                *lp = *lp + (e_ned - *lp) * t.k_error_lp;
-                let innovation_rad = lp.length();
-                t.factor(self.state.heading_trust_elapsed_s, self.state.heading_turned_rad, innovation_rad)
+                t.advance(&mut self.state, e_ned, omega_ned.z(), coeffs.dt_s)
             }
             _ => R::ONE,
         };

@@ -27,7 +27,9 @@
 //! Without a given start (`Initialisation::FirstSample`) the heading came from the
 //! magnetometer, and the factor is 1.
 
-use pislerp_quat::Real;
+use pislerp_quat::{Real, Vector3};
+
+use super::PiSlerpState;
 
 use crate::error::{ConfigError, non_negative, positive};
 
@@ -76,7 +78,7 @@ impl HeadingTrust {
 pub(crate) struct HeadingTrustCoefficients<R> {
     /// The low-pass fraction of the error for the time a correction covers
     /// (`error_gain_tau_s`).
-    pub k_error_lp: R,
+    k_error_lp: R,
     noise_rad2_s: R,
     bias_rad_s: R,
     scale: R,
@@ -102,6 +104,18 @@ impl<R: Real> HeadingTrustCoefficients<R> {
                 t.mag_heading_error_deg.to_radians() * t.mag_heading_error_deg.to_radians(),
             ),
         }
+    }
+
+    /// One correction `dt_s` after the last from a given start: the trust's clocks in `state`
+    /// advanced (time, and the heading turned at the rate `omega_ned_z` about the vertical,
+    /// rad/s), the correction's error `e_ned` (rad) low-passed, and the factor they give.
+    #[inline]
+    pub(crate) fn advance(&self, state: &mut PiSlerpState<R>, e_ned: R::Vec3, omega_ned_z: R, dt_s: R) -> R {
+        state.heading_trust_elapsed_s += dt_s;
+        state.heading_turned_rad += omega_ned_z.abs() * dt_s;
+        let lp = &mut state.heading_trust_error_lp_ned_rad;
+        *lp = *lp + (e_ned - *lp) * self.k_error_lp;
+        self.factor(state.heading_trust_elapsed_s, state.heading_turned_rad, lp.length())
     }
 
     /// The factor `sigma^2 / (sigma^2 + m^2)` after `elapsed_s` seconds and `turned_rad` of
