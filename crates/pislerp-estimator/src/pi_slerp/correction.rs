@@ -284,9 +284,8 @@ impl<R: Real> PiSlerp<R> {
         let mag = match (means.mag_nt, given_ref, coeffs.k_mag_bias) {
             (Some(m), Some(g), km) => {
                 let in_use = self.state.mag_calibration.is_some_and(|c| c.in_use);
-                let calibration = coeffs.mag_calibration.map(|c| (c, gain_dt_s));
                 let looped = match km {
-                    Some(km) if !in_use || calibration.is_none() => {
+                    Some(km) if !in_use || coeffs.mag_calibration.is_none() => {
                         // The heading turned in this correction (the bias-corrected mean rate about the
                         // vertical), for the part of the offset a heading error looks like.
                         let k_turn = coeffs.inv_mag_bias_turn_rad.map(|inv| {
@@ -299,10 +298,8 @@ impl<R: Real> PiSlerp<R> {
                     }
                     _ => m,
                 };
-                Some(match calibration {
-                    Some((c, dt_s)) => {
-                        calibrate(&mut self.state, m, g, r, c, dt_s, at_rest).unwrap_or(looped)
-                    }
+                Some(match coeffs.mag_calibration {
+                    Some(c) => calibrate(&mut self.state, m, g, r, c, gain_dt_s, at_rest).unwrap_or(looped),
                     None => looped,
                 })
             }

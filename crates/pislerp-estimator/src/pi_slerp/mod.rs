@@ -21,7 +21,8 @@ pub use coarse_gyro::CoarseGyro;
 pub use hard_iron::HardIron;
 pub(crate) use hard_iron::HardIronState;
 pub use heading_trust::HeadingTrust;
-pub use params::{Construction, Gains, GyroStep, MagCalibration, MagGate, PiSlerpParams, RestDetection};
+pub use mag_calibration::MagCalibration;
+pub use params::{Construction, Gains, GyroStep, MagGate, PiSlerpParams, RestDetection};
 pub use state::PiSlerpState;
 
 use params::Coefficients;

@@ -12,6 +12,7 @@ use crate::input::STANDARD_GRAVITY_M_S2;
 use super::coarse_gyro::CoarseGyro;
 use super::hard_iron::HardIron;
 use super::heading_trust::HeadingTrust;
+use super::mag_calibration::MagCalibration;
 
 /// How the proportional and integral gains are given.
 #[cfg_attr(
@@ -920,56 +921,5 @@ mod tests {
             // Measured: 5.0e-6 (exact), 1.9e-5 (small rotations).
             assert!(worst < 4e-5, "{step:?}: norm off by {worst}");
         }
-    }
-}
-
-/// The magnetometer calibration of PI-SLERP ([`PiSlerpParams::mag_calibration`]): the reading
-/// modelled as `m = (I + E) m_b + c`, `m_b` the body-frame field the predicted attitude expects,
-/// `E` (scale, soft iron, misalignment) and `c` (offset) fitted by recursive least squares with
-/// exponential forgetting (the derivation: `pi_slerp/mag_calibration.rs`).
-///
-/// Why: at high dip a magnetometer misaligned by 0.5 deg about a horizontal body axis moves the
-/// heading by up to `0.5 tan(dip)` deg as the vehicle turns; the offset loop
-/// (`mag_bias_tau_s`) either lags that after every turn or, fast enough to follow it, takes the
-/// gyro's heading errors for offset. The fit tells the two apart by the attitudes its readings
-/// were taken at. What level flight cannot tell (a rotation about the vertical is a heading
-/// error) stays at the start's value. Chosen on the flight family's Table 1 tuning half
-/// (`configs/sweeps/family.md`).
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize), serde(deny_unknown_fields))]
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MagCalibration {
-    /// Forgetting time constant of the fit, s (default 1800). Longer: more readings, slower to
-    /// follow a changed installation.
-    pub window_s: f64,
-    /// Prior variance of the matrix part, relative to the readings' noise (default 0.01: the
-    /// prior `E = 0` weighs as much as 100 readings, 30 s of corrections). Smaller: the matrix
-    /// is learnt more slowly, and the start's offset holds longer. (0.001 fits the family's
-    /// Table 1 flights better and the independent calm stream worse: the record.)
-    pub matrix_prior: f64,
-    /// Time from the first reading after which the fit's corrected reading replaces the bias
-    /// loop's, s (default 60). Meanwhile the fit learns and the loop corrects; a coarse-gyro
-    /// switch that turns on before then ([`PiSlerpParams::coarse_gyro`]) keeps the loop (the
-    /// fit's start, taken against a drifting consumer gyro's attitude, is not trusted); the
-    /// switch's gains have no calibration. Without the switch a consumer gyro's drift enters
-    /// the fit: on the synthetic turn of `tests/coarse_gyro.rs` (0.3 deg/s of bias, no switch)
-    /// the last minute's error is 8.8 deg with the calibration, 2.9 without. The fit trusts the
-    /// filter's attitude, so attitude errors that follow the attitude enter it too: a tumbling
-    /// body read by a gyro with a 0.5 % scale error (`tests/pi_slerp.rs`) ends at 12.5 deg
-    /// with it, 8.5 without.
-    pub start_s: f64,
-}
-
-impl Default for MagCalibration {
-    fn default() -> Self {
-        Self { window_s: 1800.0, matrix_prior: 0.01, start_s: 60.0 }
-    }
-}
-
-impl MagCalibration {
-    /// Checks the parameters; `Err` names the first invalid one.
-    pub(crate) fn validate(&self) -> Result<(), ConfigError> {
-        positive("mag_calibration.window_s", self.window_s)?;
-        positive("mag_calibration.matrix_prior", self.matrix_prior)?;
-        non_negative("mag_calibration.start_s", self.start_s)
     }
 }
