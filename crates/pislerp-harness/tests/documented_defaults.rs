@@ -23,6 +23,9 @@ fn defaults() -> Vec<(&'static str, Table)> {
         ("MagGate", part("mag_gate")),
         ("RestDetection", part("rest")),
         ("HardIron", part("hard_iron")),
+        ("MagCalibration", part("mag_calibration")),
+        ("HeadingTrust", part("heading_trust")),
+        ("CoarseGyro", part("coarse_gyro")),
         ("PiSlerpParams", pi),
         ("MadgwickParams", table(&MadgwickParams::default())),
         ("MahonyParams", table(&MahonyParams::default())),
@@ -133,7 +136,16 @@ fn check(text: &str, value: Option<&Value>) -> Result<(), String> {
 #[test]
 fn every_documented_default_is_the_codes() {
     let defaults = defaults();
-    let files = ["pi_slerp/params.rs", "pi_slerp/hard_iron.rs", "madgwick.rs", "mahony.rs", "gyro_only.rs"];
+    let files = [
+        "pi_slerp/params.rs",
+        "pi_slerp/hard_iron.rs",
+        "pi_slerp/mag_calibration.rs",
+        "pi_slerp/heading_trust.rs",
+        "pi_slerp/coarse_gyro.rs",
+        "madgwick.rs",
+        "mahony.rs",
+        "gyro_only.rs",
+    ];
     let (mut checked, mut wrong) = (0, Vec::new());
     for field in files.iter().flat_map(|f| fields(f)) {
         let Some((_, values)) = defaults.iter().find(|(s, _)| *s == field.strukt) else { continue };
