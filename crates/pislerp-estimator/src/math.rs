@@ -8,12 +8,3 @@ pub(crate) fn exp_m1(x: f64) -> f64 {
     #[cfg(not(feature = "std"))]
     return libm::expm1(x);
 }
-
-/// `exp(x)`.
-#[inline]
-pub(crate) fn exp(x: f64) -> f64 {
-    #[cfg(feature = "std")]
-    return x.exp();
-    #[cfg(not(feature = "std"))]
-    return libm::exp(x);
-}

@@ -96,7 +96,7 @@ impl<R: Real> HeadingTrustCoefficients<R> {
     pub(crate) fn new(t: &HeadingTrust, error_lp_tau_s: f64, dt_s: f64) -> Self {
         let noise = t.gyro_noise_deg_sqrt_s.to_radians();
         Self {
-            k_error_lp: R::from_f64(1.0 - crate::math::exp(-dt_s / error_lp_tau_s)),
+            k_error_lp: R::from_f64(super::params::low_pass_fraction(dt_s, error_lp_tau_s)),
             noise_rad2_s: R::from_f64(noise * noise),
             bias_rad_s: R::from_f64(t.gyro_bias_deg_s.to_radians()),
             scale: R::from_f64(t.gyro_scale_error),

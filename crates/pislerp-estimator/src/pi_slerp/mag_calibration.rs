@@ -99,7 +99,7 @@ impl<R: Real> MagCalibrationCoefficients<R> {
     /// The coefficients of `params` for corrections `dt_s` apart (`None`: no calibration).
     pub(crate) fn new(params: &super::PiSlerpParams, dt_s: f64) -> Option<Self> {
         params.mag_calibration.map(|c| Self {
-            lambda: R::from_f64(crate::math::exp(-dt_s / c.window_s)),
+            lambda: R::from_f64(1.0 - super::params::low_pass_fraction(dt_s, c.window_s)),
             matrix_prior: R::from_f64(c.matrix_prior),
             start_s: R::from_f64(c.start_s),
         })

@@ -809,7 +809,7 @@ pub(crate) struct Coefficients<R> {
 }
 
 /// `1 - exp(-dt/tau)`: the step fraction of a first-order low-pass with time constant `tau`.
-fn low_pass_fraction(dt_s: f64, tau_s: f64) -> f64 {
+pub(super) fn low_pass_fraction(dt_s: f64, tau_s: f64) -> f64 {
     -crate::math::exp_m1(-dt_s / tau_s)
 }
 
