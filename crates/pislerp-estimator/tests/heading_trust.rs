@@ -5,7 +5,9 @@ mod common;
 
 use common::{coordinated_turn, stationary, turn_start};
 use glam::{DQuat, DVec3};
-use pislerp_estimator::{AttitudeEstimator, Gains, Initialisation, PiSlerp, PiSlerpParams, Sample};
+use pislerp_estimator::{
+    AttitudeEstimator, Gains, HeadingTrust, Initialisation, PiSlerp, PiSlerpParams, Sample,
+};
 
 /// Twenty minutes of straight and level flight with Table 1's gyro bias (1.2e-4 deg/s per axis)
 /// and a magnetometer turned by 0.4 deg about the body's vertical (within the trust's 0.5 deg), the offset estimates off (so the
@@ -107,4 +109,24 @@ fn a_bias_far_above_the_model_is_still_learnt() {
     eprintln!("bias {b:?}, worst error in the last minute {worst_late_deg:.3} deg");
     assert!((b - bias).length() < 0.05 * bias.length(), "{b:?}");
     assert!(worst_late_deg < 0.6, "{worst_late_deg} deg");
+}
+
+/// The trust's parameters are checked when the filter is built, each by its name (zero is a
+/// valid gyro error; the magnetometer's error must be above zero, or the factor is 0 / 0).
+#[test]
+fn invalid_trust_parameters_are_refused() {
+    let with = |t: HeadingTrust| PiSlerpParams { heading_trust: Some(t), ..PiSlerpParams::default() };
+    let d = HeadingTrust::default();
+    for (params, name) in [
+        (with(HeadingTrust { gyro_noise_deg_sqrt_s: -0.1, ..d }), "heading_trust.gyro_noise_deg_sqrt_s"),
+        (with(HeadingTrust { gyro_bias_deg_s: f64::NAN, ..d }), "heading_trust.gyro_bias_deg_s"),
+        (with(HeadingTrust { gyro_scale_error: f64::INFINITY, ..d }), "heading_trust.gyro_scale_error"),
+        (with(HeadingTrust { mag_heading_error_deg: 0.0, ..d }), "heading_trust.mag_heading_error_deg"),
+    ] {
+        let err = PiSlerp::<f64>::new(params, 0.01, Initialisation::FirstSample).unwrap_err();
+        assert_eq!(err.name, name);
+    }
+    let zero_gyro =
+        HeadingTrust { gyro_noise_deg_sqrt_s: 0.0, gyro_bias_deg_s: 0.0, gyro_scale_error: 0.0, ..d };
+    assert!(PiSlerp::<f64>::new(with(zero_gyro), 0.01, Initialisation::FirstSample).is_ok());
 }
