@@ -922,6 +922,74 @@ fn bias_learnt_on_the_ground_is_kept_in_flight() {
     assert!(fooled > 0.5, "without the airspeed condition: {fooled} deg/s");
 }
 
+/// A vehicle that starts to move more slowly than the rest conditions see: 5 minutes at rest
+/// (pitot 1 m/s), then 2 s of a creep about the vertical at 1 deg/s (under the 2 deg/s
+/// threshold: still rest), then a 10 deg/s turn that ends the rest. Two gyros: a 0.005 deg/s
+/// bias, which the fixed-wing set's 60 s rest estimate learns, and a 0.5 deg/s one, which turns
+/// the coarse-gyro switch on and is learnt by its 2 s estimate. With the hold-back (2 s, the
+/// default) the estimate ends within 0.004 and 0.009 deg/s of the bias; without it the rest took
+/// in the creep's rate, 0.44 and 0.57 deg/s off (the small bias's 60 s estimate took in 0.03 deg/s
+/// of it, passed the switch's threshold, and the 2 s estimate then learnt the rest of the creep).
+#[test]
+fn a_slow_start_at_the_end_of_a_rest_is_not_learnt_as_bias() {
+    let dt = 1.0 / 60.0;
+    let q0 = DQuat::IDENTITY;
+    let samples = |bias: DVec3| {
+        let mut samples: Vec<_> =
+            stationary(q0, 300.0, 60.0, bias).into_iter().map(|(s, q)| (s.with_airspeed(1.0), q)).collect();
+        let mut yaw = 0.0;
+        for (rate_deg_s, seconds) in [(1.0f64, 2.0), (10.0, 3.0)] {
+            let rate = rate_deg_s.to_radians();
+            for _ in 0..(seconds / dt) as usize {
+                yaw += rate * dt;
+                let q = DQuat::from_rotation_z(yaw);
+                let (acc, mag) = readings(q, DVec3::ZERO);
+                let s = Sample::new(dt, DVec3::new(0.0, 0.0, rate) + bias, acc)
+                    .with_mag(mag)
+                    .with_mag_reference(MAG_REF)
+                    .with_airspeed(1.0);
+                samples.push((s, q));
+            }
+        }
+        samples
+    };
+    let bias_error_deg_s = |bias: DVec3, holdback_s: f64| {
+        let rest = RestDetection { bias_holdback_s: holdback_s, ..RestDetection::default() };
+        let params = PiSlerpParams { rest: Some(rest), ..PiSlerpParams::fixed_wing() };
+        let mut f = PiSlerp::<f64>::new(params, dt, given(q0)).unwrap();
+        let mut rested = false;
+        for (s, _) in &samples(bias) {
+            f.update(s);
+            rested |= f.status().at_rest;
+        }
+        assert!(rested && !f.status().at_rest, "the rest should end in the turn");
+        (f.gyro_bias_rad_s() - bias).length().to_degrees()
+    };
+    let holdback_s = RestDetection::default().bias_holdback_s;
+    for (bias_deg_s, held_max, taken_in_min) in [(0.005f64, 0.01, 0.1), (0.5, 0.05, 0.4)] {
+        let bias = DVec3::new(bias_deg_s.to_radians(), 0.0, 0.0);
+        let held = bias_error_deg_s(bias, holdback_s);
+        let taken_in = bias_error_deg_s(bias, 0.0);
+        assert!(held < held_max, "bias {bias_deg_s} deg/s, with the hold-back: {held} deg/s");
+        assert!(taken_in > taken_in_min, "bias {bias_deg_s} deg/s, without it: {taken_in} deg/s");
+    }
+}
+
+/// The hold-back is checked when the filter is built: NaN, negative and infinite are refused by
+/// name, zero (no hold-back) is accepted.
+#[test]
+fn invalid_bias_holdback_is_refused() {
+    let with = |h: f64| PiSlerpParams {
+        rest: Some(RestDetection { bias_holdback_s: h, ..RestDetection::default() }),
+        ..PiSlerpParams::default()
+    };
+    for h in [f64::NAN, -1.0, f64::INFINITY] {
+        let err = PiSlerp::<f64>::new(with(h), 0.01, Initialisation::FirstSample).unwrap_err();
+        assert_eq!(err.name, "rest.bias_holdback_s", "{h}");
+    }
+    assert!(PiSlerp::<f64>::new(with(0.0), 0.01, Initialisation::FirstSample).is_ok());
+}
+
 /// `bias_tau_s < tau_s` (an integral faster than its proportional loop) is refused when the filter
 /// is built, with a message naming both keys; so is its per-sample form `ki > kp^2`.
 #[test]

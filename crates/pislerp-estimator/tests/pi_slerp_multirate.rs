@@ -34,6 +34,7 @@ fn every_sample_params() -> PiSlerpParams {
             tau_s: 0.5,
             bias_tau_s: 2.0,
             max_airspeed_m_s: 5.0,
+            bias_holdback_s: 2.0,
             needs_airspeed: false,
             heading_at_rest: true,
         }),

@@ -6,7 +6,8 @@
 //! 2. [`centripetal_correction`](PiSlerp::centripetal_correction) (eqs. 8, 15): the air velocity
 //!    and the accelerometer without the centripetal acceleration; before the first attitude,
 //!    [`initialise_or_wait`](PiSlerp::initialise_or_wait). Then the propagation (eq. 5, with the
-//!    integral's correction of eq. 28), rest detection ([`update_rest`]) and the accelerometer
+//!    integral's correction of eq. 28), rest detection ([`update_rest`], with the bias hold-back
+//!    when a rest ends) and the accelerometer
 //!    gate on the earth-frame low-pass ([`gated_acc_ned`](PiSlerp::gated_acc_ned)).
 //! 3. [`acc_bias_and_alpha`](PiSlerp::acc_bias_and_alpha): the accelerometer-bias and
 //!    angle-of-attack estimates from the residual against gravity.
@@ -594,7 +595,9 @@ fn scale_z<V: Vector3>(v: V, f: V::Real) -> V {
 }
 
 /// Rest detection at a correction: the conditions ([`still`]) on the interval's mean readings
-/// must hold at consecutive corrections for `min_duration_s`.
+/// must hold at consecutive corrections for `min_duration_s`. With
+/// `RestDetection::bias_holdback_s`, the bias estimate's snapshots are taken during a rest and
+/// the estimate goes back to the older one when the rest ends (`rest_holdback.rs`).
 #[inline]
 fn update_rest<R: Real>(
     state: &mut PiSlerpState<R>,
@@ -607,10 +610,15 @@ fn update_rest<R: Real>(
     if !coeffs.rest_on {
         return false;
     }
+    let was_at_rest = state.rest_time_s >= coeffs.rest_min_duration_s;
     if still(gyr, acc, airspeed_m_s, coeffs) {
         state.rest_time_s += dt_s;
     } else {
         state.rest_time_s = R::ZERO;
     }
-    state.rest_time_s >= coeffs.rest_min_duration_s
+    let at_rest = state.rest_time_s >= coeffs.rest_min_duration_s;
+    if let Some(h) = coeffs.rest_bias_holdback_s {
+        state.rest_holdback.advance(&mut state.bias_correction_rad_s, was_at_rest, at_rest, dt_s, h);
+    }
+    at_rest
 }

@@ -13,6 +13,7 @@ mod mag_bias;
 mod mag_calibration;
 mod mag_gate;
 mod params;
+mod rest_holdback;
 mod state;
 #[cfg(test)]
 mod state_tests;
@@ -139,6 +140,7 @@ impl<R: Real> PiSlerp<R> {
             initialised,
             own_mag_ref_ned: None,
             rest_time_s: R::ZERO,
+            rest_holdback: rest_holdback::RestHoldback::starting(R::Vec3::ZERO),
             acc_lowpass_ned_m_s2: None,
             acc_bias_m_s2: R::Vec3::ZERO,
             mag_rejected_s: R::ZERO,

@@ -222,7 +222,7 @@ pub struct RestDetection {
     /// calibration: on the flight family's ground starts a Table 1 magnetometer's 400 nT offset,
     /// a degree of heading, was followed within seconds at the rest's time constant, and by half
     /// a degree in 3 minutes of idle at the flight's 300 s; `true` in the hand-held set, where
-    /// BROAD's mean is 3.20 deg with it and 4.00 without).
+    /// BROAD's mean is 3.09 deg with it and 3.92 without).
     pub heading_at_rest: bool,
     /// Time constant of the bias estimate at rest (low-pass of the interval's mean gyro), s
     /// (default 60; 2 in the consumer set, 4 in the hand-held set). An engine's vibration aliased
@@ -232,12 +232,22 @@ pub struct RestDetection {
     /// back-and-forth motion of a hand-held sensor can pass for rest for a correction or two: the
     /// estimate then takes in the motion's rate as bias, at 4 s half as much of it as at 2 s,
     /// while a still sensor's bias is still learnt in about 12 s (BROAD's mean 3.20 deg against
-    /// 3.38 at 2 s, `configs/sweeps/pi-slerp-hand-held-rest.md`).
+    /// 3.38 at 2 s, `configs/sweeps/pi-slerp-hand-held-rest.md`; with `bias_holdback_s`, which
+    /// discards what a rest's last seconds learnt, 3.09 against 3.08).
     pub bias_tau_s: f64,
     /// Largest airspeed at rest, m/s (default 5: a pitot at rest reads a few m/s of offset and
     /// noise, even negative ones, and a small aircraft lifts off at 10-15 m/s). A sample whose
     /// airspeed is above it is never at rest, whatever the gyro and accelerometer say.
     pub max_airspeed_m_s: f64,
+    /// How much of the bias learnt just before a rest ends is discarded, s (default 2; 0: none).
+    /// A vehicle starts to move more slowly than the rest conditions see (the creep at the end of
+    /// a taxi turn, a take-off roll's first seconds, a hand lifting a sensor), and the bias
+    /// estimate takes that motion in: when the rest ends the estimate goes back to its value
+    /// between `bias_holdback_s` and twice that before the end (`rest_holdback.rs`). Larger:
+    /// more of a slow start discarded, more of a short rest's learning lost. On the flight
+    /// family's trainer circuit (Table 1, from the true attitude) 0.475 -> 0.316 deg total,
+    /// BROAD's mean (hand-held set) 3.20 -> 3.09 deg (`configs/sweeps/family.md`).
+    pub bias_holdback_s: f64,
     /// Whether rest needs an airspeed reading below `max_airspeed_m_s` (default `true`, the
     /// fixed-wing set: without an airspeed the vehicle may be cruising, so no rest is declared;
     /// `false` in [`PiSlerpParams::hand_held`]: a sample without an airspeed is judged by the gyro
@@ -264,6 +274,7 @@ impl Default for RestDetection {
             heading_at_rest: false,
             bias_tau_s: 60.0,
             max_airspeed_m_s: 5.0,
+            bias_holdback_s: 2.0,
             needs_airspeed: true,
         }
     }
@@ -707,6 +718,7 @@ impl RestDetection {
         non_negative("rest.min_duration_s", self.min_duration_s)?;
         positive("rest.tau_s", self.tau_s)?;
         positive("rest.bias_tau_s", self.bias_tau_s)?;
+        non_negative("rest.bias_holdback_s", self.bias_holdback_s)?;
         // Infinity is allowed: any airspeed (rest from the gyro and accelerometer alone).
         if !(self.max_airspeed_m_s >= 0.0) {
             return Err(ConfigError {
@@ -772,6 +784,8 @@ pub(crate) struct Coefficients<R> {
     pub rest_without_airspeed: bool,
     /// Rest detection: whether the heading corrects at the rest's speed.
     pub rest_heading: bool,
+    /// Rest detection: the bias hold-back's block length, s (`None`: no hold-back).
+    pub rest_bias_holdback_s: Option<R>,
     /// Gravity, m/s^2.
     pub gravity_m_s2: R,
     /// Largest step integrated, s.
@@ -865,6 +879,7 @@ impl<R: Real> Coefficients<R> {
             rest_max_airspeed_m_s: R::from_f64(p.rest.map_or(0.0, |r| r.max_airspeed_m_s)),
             rest_without_airspeed: p.rest.is_some_and(|r| !r.needs_airspeed),
             rest_heading: p.rest.is_some_and(|r| r.heading_at_rest),
+            rest_bias_holdback_s: p.rest.map(|r| r.bias_holdback_s).filter(|h| *h > 0.0).map(R::from_f64),
             gravity_m_s2: R::from_f64(g),
             max_dt_s: R::from_f64(p.max_dt_s),
             k_mag_bias: p.mag_bias_tau_s.map(|t| R::from_f64(low_pass_fraction(dt_s, t))),

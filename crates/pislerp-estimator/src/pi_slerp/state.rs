@@ -22,6 +22,8 @@ pub struct PiSlerpState<R: Real> {
     pub(crate) own_mag_ref_ned: Option<R::Vec3>,
     /// How long the rest conditions have held, s.
     pub(crate) rest_time_s: R,
+    /// The bias estimate's snapshots during a rest (`RestDetection::bias_holdback_s`).
+    pub(crate) rest_holdback: super::rest_holdback::RestHoldback<R>,
     /// The low-passed corrected accelerometer in the earth frame, m/s^2 (with
     /// `acc_lowpass_tau_s`; `None` until the first accepted reading).
     pub(crate) acc_lowpass_ned_m_s2: Option<R::Vec3>,
@@ -164,6 +166,7 @@ impl<R: Real> PiSlerpState<R> {
     pub(crate) fn is_finite(&self) -> bool {
         self.bias_correction_rad_s.is_finite()
             && self.rest_time_s.is_finite()
+            && self.rest_holdback.is_finite()
             && self.acc_bias_m_s2.is_finite()
             && self.mag_bias_nt.is_finite()
             && self.error_lp_ned_rad.is_finite()
