@@ -188,7 +188,7 @@ fn estimate_agrees_with_ekf2_in_tilt_and_reports_against_the_log() {
     assert_eq!(summary["reference"], "log");
     assert!(summary["estimators"]["pi-slerp-hand-held"]["rmse_deg"]["total"].as_f64().unwrap() < 2.0);
     // Tilt against EKF2 wherever the vehicle turns slower than 0.5 rad/s (every row of this log
-    // but its hardest manoeuvres, 16,366 of 17,069): measured RMSE 0.29 deg, largest 1.11 deg.
+    // but its hardest manoeuvres, 16,366 of 17,069): measured RMSE 0.32 deg, largest 1.23 deg.
     let q = read_estimates(&est);
     let tilts: Vec<f64> = s
         .rows
