@@ -549,6 +549,68 @@ fn fixed_wing_does_not_rest_without_a_low_airspeed() {
     }
 }
 
+/// A vehicle that starts to roll on the ground: a minute at rest (1 m/s of airspeed, gyro and
+/// accelerometer still), then 3 s of a take-off roll's 2 m/s^2 forward, straight and level, then
+/// 17 s at rest again. The accelerometer's norm changes by 0.20 m/s^2, within
+/// `max_acc_error_m_s2`, its direction by 11.5 deg. With `max_acc_change_m_s2` (default 0.8
+/// m/s^2) rest ends within the first second of the roll; judged by the norm alone (`inf`) it goes
+/// on, and the tilt follows the acceleration at the rest's 10 s. Largest error measured: 1.56 deg
+/// with the check, 2.31 with the norm alone (asked: below 0.8 times). Not far below: a steady
+/// acceleration passes for rest again once the conditions have held for `min_duration_s` with the
+/// low-pass, restarted where the last run of them broke, settled on it.
+#[test]
+fn rest_ends_when_the_vehicle_starts_to_roll() {
+    let q = DQuat::from_rotation_z(0.7);
+    let dt = 0.01;
+    let forward_ned = q * DVec3::new(2.0, 0.0, 0.0);
+    let samples: Vec<(Sample<f64>, DQuat)> = (0..8000)
+        .map(|k| {
+            let a_ned = if (6000..6300).contains(&k) { forward_ned } else { DVec3::ZERO };
+            let (acc, mag) = readings(q, a_ned);
+            let s = Sample::new(dt, DVec3::ZERO, acc)
+                .with_mag(mag)
+                .with_mag_reference(MAG_REF)
+                .with_airspeed(1.0);
+            (s, q)
+        })
+        .collect();
+    let run_with = |max_acc_change_m_s2: f64| {
+        let rest = RestDetection { max_acc_change_m_s2, ..RestDetection::default() };
+        let p = PiSlerpParams { rest: Some(rest), ..PiSlerpParams::fixed_wing() };
+        let mut f = PiSlerp::<f64>::new(p, dt, given(q)).unwrap();
+        let (mut rested_before, mut rested_rolling, mut worst_deg) = (false, false, 0.0f64);
+        for (k, (s, _)) in samples.iter().enumerate() {
+            f.update(s);
+            rested_before |= k == 5999 && f.status().at_rest;
+            rested_rolling |= (6100..6150).contains(&k) && f.status().at_rest;
+            worst_deg = worst_deg.max(angle_between(f.attitude(), q).to_degrees());
+        }
+        (rested_before, rested_rolling, worst_deg)
+    };
+    let (before, rolling, worst_deg) = run_with(RestDetection::default().max_acc_change_m_s2);
+    let (before_n, rolling_n, worst_n_deg) = run_with(f64::INFINITY);
+    assert!(before && !rolling, "rest before rolling {before}, while speeding up {rolling}");
+    assert!(
+        before_n && rolling_n,
+        "norm alone: rest before rolling {before_n}, while speeding up {rolling_n}"
+    );
+    assert!(worst_deg < 0.8 * worst_n_deg, "{worst_deg} deg against {worst_n_deg}");
+}
+
+/// `max_acc_change_m_s2` must be above zero (infinity: no check), refused by name otherwise.
+#[test]
+fn invalid_acc_change_is_refused() {
+    let with = |c: f64| PiSlerpParams {
+        rest: Some(RestDetection { max_acc_change_m_s2: c, ..RestDetection::default() }),
+        ..PiSlerpParams::default()
+    };
+    for c in [f64::NAN, 0.0, -0.5] {
+        let err = PiSlerp::<f64>::new(with(c), 0.01, Initialisation::FirstSample).unwrap_err();
+        assert_eq!(err.name, "rest.max_acc_change_m_s2", "{c}");
+    }
+    assert!(PiSlerp::<f64>::new(with(f64::INFINITY), 0.01, Initialisation::FirstSample).is_ok());
+}
+
 #[test]
 fn initialises_from_the_first_valid_sample() {
     let q = DQuat::from_rotation_z(-2.0) * DQuat::from_rotation_y(0.2) * DQuat::from_rotation_x(-0.4);

@@ -30,6 +30,7 @@ fn every_sample_params() -> PiSlerpParams {
         rest: Some(RestDetection {
             max_gyro_deg_s: 2.0,
             max_acc_error_m_s2: 0.5,
+            max_acc_change_m_s2: 0.8,
             min_duration_s: 1.5,
             tau_s: 0.5,
             bias_tau_s: 2.0,

@@ -28,7 +28,8 @@ use super::coarse_gyro::coarse_gyro_on;
 use super::mag_bias::{MagBiasStep, heading_turn_fraction, remove_mag_bias};
 use super::mag_calibration::calibrate;
 use super::mag_gate::mag_gate_accepts;
-use super::{Coefficients, Construction, HardIron, HardIronState, PiSlerp, PiSlerpState, flying};
+use super::rest::update_rest;
+use super::{Coefficients, Construction, HardIron, HardIronState, PiSlerp, PiSlerpState};
 use crate::body_to_earth::BodyToEarth;
 use crate::centripetal::corrected_acc;
 use crate::estimator::Initialisation;
@@ -63,7 +64,7 @@ impl<R: Real> PiSlerp<R> {
         let q_pred = self.params.gyro_step.apply(self.state.attitude, omega, checked.dt_s);
         let (gyr, airspeed) = (means.gyr_rad_s, sample.airspeed_m_s);
         status.at_rest =
-            update_rest(&mut self.state, gyr, means.acc_m_s2, airspeed, gain_dt_s, &self.coefficients);
+            update_rest(&mut self.state, gyr, means.acc_m_s2, airspeed, gain_dt_s, &self.coefficients.rest);
         // The rest of the step works in the earth frame: the vectors are rotated there once with
         // the predicted attitude (one matrix for four rotations) and the accelerometer/magnetometer
         // attitude is found as the earth-frame correction `C = q_am conj(q_pred)`. The rotations
@@ -370,7 +371,7 @@ impl<R: Real> PiSlerp<R> {
             }
             _ => R::ONE,
         };
-        let h = match (at_rest, coeffs.rest_heading) {
+        let h = match (at_rest, coeffs.rest.heading) {
             (true, true) => R::ONE,
             (true, false) => R::ZERO,
             _ => coeffs.heading_ratio * trust,
@@ -566,59 +567,8 @@ struct IntervalReadings<R: Real> {
     lag_rad: Option<R::Vec3>,
 }
 
-/// Rest detection's conditions on a correction's readings: the interval's mean gyro and
-/// accelerometer (compared squared: the same decisions as `|gyr| <= max` and `||a| - g| <= max`
-/// except within rounding of a bound) and the sample's airspeed ([`flying`]).
-#[inline]
-fn still<R: Real>(
-    gyr: R::Vec3,
-    acc: Option<R::Vec3>,
-    airspeed_m_s: Option<R>,
-    coeffs: &Coefficients<R>,
-) -> bool {
-    let still_gyro = gyr.length_squared() <= coeffs.rest_max_gyro2;
-    let still_acc = acc.is_some_and(|a| {
-        let n2 = a.length_squared();
-        n2 >= coeffs.rest_acc2.0 && n2 <= coeffs.rest_acc2.1
-    });
-    let grounded = match airspeed_m_s.filter(|v| v.is_finite()) {
-        Some(_) => !flying(airspeed_m_s, coeffs),
-        None => coeffs.rest_without_airspeed,
-    };
-    still_gyro && still_acc && grounded
-}
-
 /// `v` with its z component (the earth's vertical: heading) multiplied by `f`.
 #[inline(always)]
 fn scale_z<V: Vector3>(v: V, f: V::Real) -> V {
     V::new(v.x(), v.y(), v.z() * f)
-}
-
-/// Rest detection at a correction: the conditions ([`still`]) on the interval's mean readings
-/// must hold at consecutive corrections for `min_duration_s`. With
-/// `RestDetection::bias_holdback_s`, the bias estimate's snapshots are taken during a rest and
-/// the estimate goes back to the older one when the rest ends (`rest_holdback.rs`).
-#[inline]
-fn update_rest<R: Real>(
-    state: &mut PiSlerpState<R>,
-    gyr: R::Vec3,
-    acc: Option<R::Vec3>,
-    airspeed_m_s: Option<R>,
-    dt_s: R,
-    coeffs: &Coefficients<R>,
-) -> bool {
-    if !coeffs.rest_on {
-        return false;
-    }
-    let was_at_rest = state.rest_time_s >= coeffs.rest_min_duration_s;
-    if still(gyr, acc, airspeed_m_s, coeffs) {
-        state.rest_time_s += dt_s;
-    } else {
-        state.rest_time_s = R::ZERO;
-    }
-    let at_rest = state.rest_time_s >= coeffs.rest_min_duration_s;
-    if let Some(h) = coeffs.rest_bias_holdback_s {
-        state.rest_holdback.advance(&mut state.bias_correction_rad_s, was_at_rest, at_rest, dt_s, h);
-    }
-    at_rest
 }

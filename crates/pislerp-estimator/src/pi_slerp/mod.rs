@@ -13,6 +13,7 @@ mod mag_bias;
 mod mag_calibration;
 mod mag_gate;
 mod params;
+mod rest;
 mod rest_holdback;
 mod state;
 #[cfg(test)]
@@ -141,6 +142,8 @@ impl<R: Real> PiSlerp<R> {
             own_mag_ref_ned: None,
             rest_time_s: R::ZERO,
             rest_holdback: rest_holdback::RestHoldback::starting(R::Vec3::ZERO),
+            rest_acc_lp_m_s2: None,
+            rest_acc_start_m_s2: None,
             acc_lowpass_ned_m_s2: None,
             acc_bias_m_s2: R::Vec3::ZERO,
             mag_rejected_s: R::ZERO,
@@ -250,9 +253,9 @@ impl<R: Real> PiSlerp<R> {
         }
         // Rest is judged at corrections; between them the last judgement stands, unless this
         // sample's airspeed says the vehicle flies.
-        self.status.at_rest = coeffs.rest_on
-            && self.state.rest_time_s >= coeffs.rest_min_duration_s
-            && !flying(airspeed_m_s, coeffs);
+        self.status.at_rest = coeffs.rest.on
+            && self.state.rest_time_s >= coeffs.rest.min_duration_s
+            && !flying(airspeed_m_s, coeffs.rest.max_airspeed_m_s);
     }
 }
 
@@ -290,8 +293,8 @@ impl<R: Real> SampleReadings<R> {
 /// Whether the sample's airspeed says the vehicle flies: above `RestDetection::max_airspeed_m_s`
 /// (no airspeed, or a non-finite one: `false`).
 #[inline(always)]
-fn flying<R: Real>(airspeed_m_s: Option<R>, coeffs: &Coefficients<R>) -> bool {
-    airspeed_m_s.is_some_and(|v| v > coeffs.rest_max_airspeed_m_s)
+fn flying<R: Real>(airspeed_m_s: Option<R>, max_airspeed_m_s: R) -> bool {
+    airspeed_m_s.is_some_and(|v| v > max_airspeed_m_s)
 }
 
 impl<R: Real> AttitudeEstimator<R> for PiSlerp<R> {

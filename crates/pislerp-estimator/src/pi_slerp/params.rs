@@ -212,6 +212,21 @@ pub struct RestDetection {
     pub max_gyro_deg_s: f64,
     /// Largest `| |a| - g |` of the interval's mean accelerometer at rest, m/s^2 (default 0.5).
     pub max_acc_error_m_s2: f64,
+    /// Largest change of the accelerometer while the conditions hold, m/s^2 (default 0.8; `inf`
+    /// in the hand-held set: off). The change is that of the interval's mean reading low-passed
+    /// over 1 s (body frame) from the first correction at which the other conditions held, against
+    /// that correction's reading (judged only while they hold: no cost in flight). A vehicle that
+    /// starts to roll on the ground speeds up along its horizontal: its accelerometer's norm
+    /// hardly moves (a take-off roll's 2 m/s^2 changes `|a|` by 0.2 m/s^2, within
+    /// `max_acc_error_m_s2`), its direction does, and without the check the tilt followed the
+    /// acceleration at the rest's time constant. An acceleration that lasts passes for rest again
+    /// once the low-pass has settled on it, since the accelerometer alone cannot tell it from a
+    /// tilt. On the flight family's trainer circuit (Table 1) 0.316 -> 0.206 deg total from the
+    /// true attitude, 1.520 -> 1.429 from the first sample; with the consumer part 1.979 -> 2.006
+    /// and 6.984 -> 6.140 (`configs/sweeps/family.md`); at 0.2 m/s^2 the consumer trainer
+    /// worsened (1.979 -> 4.099 deg). Larger: only harder accelerations end a rest. `inf`: the
+    /// norm alone.
+    pub max_acc_change_m_s2: f64,
     /// How long the conditions must hold before rest is declared, s (default 1.5).
     pub min_duration_s: f64,
     /// Correction time constant at rest, s (default 10; 0.5 in the hand-held and consumer sets).
@@ -269,6 +284,7 @@ impl Default for RestDetection {
         Self {
             max_gyro_deg_s: 2.0,
             max_acc_error_m_s2: 0.5,
+            max_acc_change_m_s2: 0.8,
             min_duration_s: 1.5,
             tau_s: 10.0,
             heading_at_rest: false,
@@ -520,6 +536,9 @@ impl PiSlerpParams {
                 needs_airspeed: false,
                 heading_at_rest: true,
                 bias_tau_s: 4.0,
+                // A hand-held sensor's slow tilts are what its rest learns from (BROAD's mean 3.20
+                // deg without the check, 3.27-3.60 with 1-0.2 m/s^2, before the hold-back).
+                max_acc_change_m_s2: f64::INFINITY,
                 ..RestDetection::quick()
             }),
             acc_bias_tau_s: Some(200.0),
@@ -715,6 +734,14 @@ impl RestDetection {
     fn validate(&self) -> Result<(), ConfigError> {
         positive("rest.max_gyro_deg_s", self.max_gyro_deg_s)?;
         positive("rest.max_acc_error_m_s2", self.max_acc_error_m_s2)?;
+        // Infinity is allowed: no check of the change.
+        if !(self.max_acc_change_m_s2 > 0.0) {
+            return Err(ConfigError {
+                name: "rest.max_acc_change_m_s2",
+                expected: "a value > 0 (inf: no check)",
+                got: self.max_acc_change_m_s2,
+            });
+        }
         non_negative("rest.min_duration_s", self.min_duration_s)?;
         positive("rest.tau_s", self.tau_s)?;
         positive("rest.bias_tau_s", self.bias_tau_s)?;
@@ -768,24 +795,10 @@ pub(crate) struct Coefficients<R> {
     pub mag_norm_ratio2: (R, R),
     /// Whether the magnetometer gate is on.
     pub mag_gate_on: bool,
-    /// Whether rest detection is on.
-    pub rest_on: bool,
+    /// Rest detection's coefficients.
+    pub rest: super::rest::RestCoefficients<R>,
     /// The gate's longest continuous rejection, s (infinity: never give up).
     pub mag_max_rejection_s: R,
-    /// Rest detection: largest squared gyro norm, (rad/s)^2.
-    pub rest_max_gyro2: R,
-    /// Rest detection: bounds on the squared accelerometer norm, `(g -+ max_acc_error)^2`.
-    pub rest_acc2: (R, R),
-    /// Rest detection: how long the conditions must hold, s.
-    pub rest_min_duration_s: R,
-    /// Rest detection: largest airspeed, m/s.
-    pub rest_max_airspeed_m_s: R,
-    /// Rest detection: whether a sample without an airspeed can be at rest.
-    pub rest_without_airspeed: bool,
-    /// Rest detection: whether the heading corrects at the rest's speed.
-    pub rest_heading: bool,
-    /// Rest detection: the bias hold-back's block length, s (`None`: no hold-back).
-    pub rest_bias_holdback_s: Option<R>,
     /// Gravity, m/s^2.
     pub gravity_m_s2: R,
     /// Largest step integrated, s.
@@ -865,21 +878,8 @@ impl<R: Real> Coefficients<R> {
                 (R::from_f64(lo * lo), R::from_f64(hi * hi))
             }),
             mag_gate_on: p.mag_gate.is_some(),
-            rest_on: p.rest.is_some(),
+            rest: super::rest::RestCoefficients::new(p.rest, g, dt_s),
             mag_max_rejection_s: R::from_f64(p.mag_gate.map_or(f64::INFINITY, |m| m.max_rejection_s)),
-            rest_max_gyro2: R::from_f64(p.rest.map_or(0.0, |r| {
-                let w = r.max_gyro_deg_s.to_radians();
-                w * w
-            })),
-            rest_acc2: p.rest.map_or((R::ZERO, R::ZERO), |r| {
-                let (lo, hi) = ((g - r.max_acc_error_m_s2).max(0.0), g + r.max_acc_error_m_s2);
-                (R::from_f64(lo * lo), R::from_f64(hi * hi))
-            }),
-            rest_min_duration_s: R::from_f64(p.rest.map_or(0.0, |r| r.min_duration_s)),
-            rest_max_airspeed_m_s: R::from_f64(p.rest.map_or(0.0, |r| r.max_airspeed_m_s)),
-            rest_without_airspeed: p.rest.is_some_and(|r| !r.needs_airspeed),
-            rest_heading: p.rest.is_some_and(|r| r.heading_at_rest),
-            rest_bias_holdback_s: p.rest.map(|r| r.bias_holdback_s).filter(|h| *h > 0.0).map(R::from_f64),
             gravity_m_s2: R::from_f64(g),
             max_dt_s: R::from_f64(p.max_dt_s),
             k_mag_bias: p.mag_bias_tau_s.map(|t| R::from_f64(low_pass_fraction(dt_s, t))),
