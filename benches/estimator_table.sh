@@ -2,11 +2,12 @@
 # The table of the last `cargo bench -p pislerp-benches --bench estimator` run: criterion's median
 # time per step (ns) for each estimator, and each one's time relative to pi-slerp in the same
 # precision (how many times pi-slerp's step it takes: > 1 means pi-slerp is faster).
-# Needs jq. Usage: benches/estimator_table.sh
+# Needs jq. Usage: benches/estimator_table.sh [GROUP]   (default `estimator_step`, the MEMS-gyro
+# flight; `estimator_step_table1_gyro`: the flight with the paper's Table 1 gyro)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 target="$(cargo metadata --format-version 1 --no-deps | jq -r .target_directory)"
-dir="$target/criterion/estimator_step"
+dir="$target/criterion/${1:-estimator_step}"
 ns_per_step() {
     local d="$dir/$1/new"
     local median elements

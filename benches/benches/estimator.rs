@@ -4,7 +4,11 @@
 //! ([`pislerp_benches::flight`]), converted up front for each estimator (units and frames in
 //! `common/estimators.rs`). Each criterion iteration is one pass over the flight with the filter
 //! state carried on (the flight repeats seamlessly); the time per element is the cost of one
-//! step.
+//! step. The flight is run twice: with a MEMS gyro's 0.3 deg/s bias (`estimator_step`; `pi-slerp`
+//! turns its coarse-gyro switch on) and with the paper's Table 1 gyro
+//! (`estimator_step_table1_gyro`, [`FlightSettings::table1_gyro`]: `pi-slerp` keeps its
+//! fixed-wing gains, its magnetometer calibration and its heading trust, which run at every
+//! correction once the two warm-up passes, 137 s, are past the calibration's 60 s start).
 //!
 //! Before measuring, each estimator runs two passes; the second is checked: every step must take
 //! the normal path (accelerometer and magnetometer used: e.g. for pi-slerp `Status` all false
@@ -27,12 +31,18 @@ mod estimators;
 const SEED: u64 = 0x5EED_E571;
 
 fn bench_estimators(c: &mut Criterion) {
-    let flight = periodic_flight(&FlightSettings::default(), SEED);
+    bench_flight(c, "estimator_step", &FlightSettings::default());
+    bench_flight(c, "estimator_step_table1_gyro", &FlightSettings::table1_gyro());
+}
+
+/// Every estimator on the flight of `settings`, as the criterion group `group`.
+fn bench_flight(c: &mut Criterion, group: &str, settings: &FlightSettings) {
+    let flight = periodic_flight(settings, SEED);
     let mut all = estimators::all_estimators(&flight);
     for e in &mut all {
         let check = e.warm_up_and_check(&flight);
         eprintln!(
-            "{:<22} abnormal steps {:>4}, max error {:6.2} deg",
+            "{group}: {:<22} abnormal steps {:>4}, max error {:6.2} deg",
             e.name(),
             check.abnormal_steps,
             check.max_error_deg
@@ -45,7 +55,7 @@ fn bench_estimators(c: &mut Criterion) {
         }
     }
 
-    let mut g = c.benchmark_group("estimator_step");
+    let mut g = c.benchmark_group(group);
     g.throughput(Throughput::Elements(flight.steps.len() as u64));
     g.warm_up_time(Duration::from_secs(1)).measurement_time(Duration::from_secs(3));
     for e in &mut all {

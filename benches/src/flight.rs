@@ -90,6 +90,17 @@ impl Default for FlightSettings {
     }
 }
 
+impl FlightSettings {
+    /// The default flight with the paper's Table 1 gyro (bias 1.221e-4 deg/s per axis, noise
+    /// 1.657e-2 deg/s per sample): a bias below the coarse-gyro switch's 0.01 deg/s, so that
+    /// `pi-slerp` keeps its fixed-wing gains, its magnetometer calibration (from 60 s after the
+    /// first reading) and its heading trust, the path of a Table 1-grade flight.
+    pub fn table1_gyro() -> Self {
+        let b = 1.221e-4f64.to_radians();
+        Self { gyr_bias_rad_s: [b, b, b], gyr_noise_rad_s: 1.657e-2f64.to_radians(), ..Self::default() }
+    }
+}
+
 /// The flight of the module docs with `settings`, noise drawn from `seed`.
 pub fn periodic_flight(settings: &FlightSettings, seed: u64) -> Flight {
     let n = settings.samples.max(2);
