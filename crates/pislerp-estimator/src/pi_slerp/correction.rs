@@ -6,8 +6,8 @@
 //! 2. [`centripetal_correction`](PiSlerp::centripetal_correction) (eqs. 8, 15): the air velocity
 //!    and the accelerometer without the centripetal acceleration; before the first attitude,
 //!    [`initialise_or_wait`](PiSlerp::initialise_or_wait). Then the propagation (eq. 5, with the
-//!    integral's correction of eq. 28), rest detection ([`update_rest`], with the bias hold-back
-//!    when a rest ends) and the accelerometer
+//!    integral's correction of eq. 28), rest detection ([`update_rest`], `rest.rs`: the
+//!    conditions, the steady accelerometer and the bias hold-back when a rest ends) and the accelerometer
 //!    gate on the earth-frame low-pass ([`gated_acc_ned`](PiSlerp::gated_acc_ned)).
 //! 3. [`acc_bias_and_alpha`](PiSlerp::acc_bias_and_alpha): the accelerometer-bias and
 //!    angle-of-attack estimates from the residual against gravity.
