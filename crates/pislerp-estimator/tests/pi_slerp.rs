@@ -597,6 +597,47 @@ fn rest_ends_when_the_vehicle_starts_to_roll() {
     assert!(worst_deg < 0.8 * worst_n_deg, "{worst_deg} deg against {worst_n_deg}");
 }
 
+/// The rest's state (the accelerometer's low-pass and start, the bias snapshots) through 10
+/// minutes of rests that begin and end (asked: more than 5 of them): 9 s of gravity, then 3 s in
+/// which the accelerometer reads NaN, zero, 1e30, a 2 m/s^2 acceleration or gravity, 0.37 s each
+/// in turn; a pitot that reads 1 m/s, is absent, or flickers between 1 m/s and NaN. Every number of
+/// the state stays finite (the saved state is accepted back whole by `set_state`), and so does
+/// the attitude.
+#[test]
+fn rest_state_stays_finite_through_bad_and_toggling_readings() {
+    let q = DQuat::from_rotation_z(0.3);
+    let (acc_g, mag) = readings(q, DVec3::ZERO);
+    let dt = 0.01;
+    for p in [PiSlerpParams::fixed_wing(), PiSlerpParams::consumer(), PiSlerpParams::hand_held()] {
+        let mut f = PiSlerp::<f64>::new(p, dt, given(q)).unwrap();
+        let (mut rests, mut was_at_rest) = (0, false);
+        for k in 0..60_000usize {
+            let acc = match (k / 37) % 6 {
+                _ if (k / 300) % 4 != 0 => acc_g,
+                0 => DVec3::splat(f64::NAN),
+                1 => DVec3::ZERO,
+                2 => DVec3::splat(1e30),
+                3 => acc_g + q.conjugate() * DVec3::new(2.0, 0.0, 0.0),
+                _ => acc_g,
+            };
+            let mut s = Sample::new(dt, DVec3::splat(0.002), acc).with_mag(mag).with_mag_reference(MAG_REF);
+            match (k / 700) % 3 {
+                0 => {}
+                1 => s = s.with_airspeed(1.0),
+                _ => s = s.with_airspeed(if (k / 53) % 2 == 0 { 1.0 } else { f64::NAN }),
+            }
+            f.update(&s);
+            rests += usize::from(f.status().at_rest && !was_at_rest);
+            was_at_rest = f.status().at_rest;
+            let state = f.state();
+            assert!(f.set_state(state), "step {k}: the state is no longer finite");
+            let a = f.attitude();
+            assert!(a.is_finite() && (a.length() - 1.0).abs() < 1e-6, "step {k}: {a:?}");
+        }
+        assert!(rests > 5, "{rests} rests: the test should make rests begin and end");
+    }
+}
+
 /// `max_acc_change_m_s2` must be above zero (infinity: no check), refused by name otherwise.
 #[test]
 fn invalid_acc_change_is_refused() {
