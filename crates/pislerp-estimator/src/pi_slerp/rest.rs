@@ -100,13 +100,12 @@ fn still<R: Real>(
 /// current run of rest conditions (`rest_time_s` zero), compared with that correction's reading.
 #[inline]
 fn steady_acc<R: Real>(state: &mut PiSlerpState<R>, acc: R::Vec3, (k, max_change2): (R, R)) -> bool {
-    let (lp, start) = match (state.rest_acc_lp_m_s2, state.rest_acc_start_m_s2) {
-        (Some(lp), Some(start)) if state.rest_time_s > R::ZERO => (lp + (acc - lp) * k, start),
-        _ => (acc, acc),
-    };
-    state.rest_acc_lp_m_s2 = Some(lp);
-    state.rest_acc_start_m_s2 = Some(start);
-    (lp - start).length_squared() <= max_change2
+    if state.rest_time_s > R::ZERO {
+        state.rest_acc_lp_m_s2 = state.rest_acc_lp_m_s2 + (acc - state.rest_acc_lp_m_s2) * k;
+    } else {
+        (state.rest_acc_lp_m_s2, state.rest_acc_start_m_s2) = (acc, acc);
+    }
+    (state.rest_acc_lp_m_s2 - state.rest_acc_start_m_s2).length_squared() <= max_change2
 }
 
 /// Rest detection at a correction: the conditions ([`still`], and with
@@ -127,11 +126,12 @@ pub(crate) fn update_rest<R: Real>(
         return false;
     }
     let was_at_rest = state.rest_time_s >= coeffs.min_duration_s;
-    let steady = |state: &mut PiSlerpState<R>| match (acc, coeffs.acc_change) {
-        (Some(a), Some(c)) => steady_acc(state, a, c),
-        _ => true,
-    };
-    if still(gyr, acc, airspeed_m_s, coeffs) && steady(state) {
+    let held = still(gyr, acc, airspeed_m_s, coeffs)
+        && match (acc, coeffs.acc_change) {
+            (Some(a), Some(c)) => steady_acc(state, a, c),
+            _ => true,
+        };
+    if held {
         state.rest_time_s += dt_s;
     } else {
         state.rest_time_s = R::ZERO;

@@ -25,10 +25,11 @@ pub struct PiSlerpState<R: Real> {
     /// The bias estimate's snapshots during a rest (`RestDetection::bias_holdback_s`).
     pub(crate) rest_holdback: super::rest_holdback::RestHoldback<R>,
     /// The interval's mean accelerometer low-passed for rest detection, body frame, m/s^2, and
-    /// its value when the rest conditions began to hold (`RestDetection::max_acc_change_m_s2`;
-    /// `None` until the first reading).
-    pub(crate) rest_acc_lp_m_s2: Option<R::Vec3>,
-    pub(crate) rest_acc_start_m_s2: Option<R::Vec3>,
+    /// its reading when the rest conditions began to hold (`RestDetection::max_acc_change_m_s2`;
+    /// both taken afresh at the first correction of each run of the conditions, so they mean
+    /// something only while `rest_time_s` is above zero).
+    pub(crate) rest_acc_lp_m_s2: R::Vec3,
+    pub(crate) rest_acc_start_m_s2: R::Vec3,
     /// The low-passed corrected accelerometer in the earth frame, m/s^2 (with
     /// `acc_lowpass_tau_s`; `None` until the first accepted reading).
     pub(crate) acc_lowpass_ned_m_s2: Option<R::Vec3>,
@@ -172,8 +173,8 @@ impl<R: Real> PiSlerpState<R> {
         self.bias_correction_rad_s.is_finite()
             && self.rest_time_s.is_finite()
             && self.rest_holdback.is_finite()
-            && self.rest_acc_lp_m_s2.is_none_or(|v| v.is_finite())
-            && self.rest_acc_start_m_s2.is_none_or(|v| v.is_finite())
+            && self.rest_acc_lp_m_s2.is_finite()
+            && self.rest_acc_start_m_s2.is_finite()
             && self.acc_bias_m_s2.is_finite()
             && self.mag_bias_nt.is_finite()
             && self.error_lp_ned_rad.is_finite()
