@@ -253,8 +253,8 @@ impl<R: Real> PiSlerp<R> {
         }
         // Rest is judged at corrections; between them the last judgement stands, unless this
         // sample's airspeed says the vehicle flies.
-        self.status.at_rest = coeffs.rest.on
-            && self.state.rest_time_s >= coeffs.rest.min_duration_s
+        // (With rest detection off, `min_duration_s` is infinite: no `on` test here.)
+        self.status.at_rest = self.state.rest_time_s >= coeffs.rest.min_duration_s
             && !flying(airspeed_m_s, coeffs.rest.max_airspeed_m_s);
     }
 }
@@ -347,13 +347,14 @@ impl<R: Real> PiSlerp<R> {
             return false;
         }
         let acc_usable = usable(s.acc_m_s2);
-        let mag = s.mag_nt.unwrap_or(R::Vec3::ZERO);
-        let mag_usable = s.mag_nt.is_some() && usable(mag);
-        let status = Status {
-            acc_rejected: !acc_usable,
-            mag_rejected: s.mag_nt.is_some() && !mag_usable,
-            ..Status::default()
+        let (mag, mag_usable, mag_rejected) = match s.mag_nt {
+            Some(m) => {
+                let u = usable(m);
+                (m, u, !u)
+            }
+            None => (R::Vec3::ZERO, false, false),
         };
+        let status = Status { acc_rejected: !acc_usable, mag_rejected, ..Status::default() };
         let readings = SampleReadings {
             dt_s,
             gyr_rad_s: g,

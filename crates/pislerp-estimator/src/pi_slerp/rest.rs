@@ -24,7 +24,8 @@ pub(crate) struct RestCoefficients<R> {
     /// The low-pass fraction of the accelerometer's 1 s low-pass and the largest squared change
     /// of it, (m/s^2)^2 (`None`: no check of the change).
     pub acc_change: Option<(R, R)>,
-    /// How long the conditions must hold, s.
+    /// How long the conditions must hold, s (infinite with rest detection off, so that
+    /// `rest_time_s >= min_duration_s` alone says whether the filter is at rest).
     pub min_duration_s: R,
     /// Largest airspeed, m/s.
     pub max_airspeed_m_s: R,
@@ -46,7 +47,7 @@ impl<R: Real> RestCoefficients<R> {
                 max_gyro2: R::ZERO,
                 acc2: (R::ZERO, R::ZERO),
                 acc_change: None,
-                min_duration_s: R::ZERO,
+                min_duration_s: R::from_f64(f64::INFINITY),
                 max_airspeed_m_s: R::ZERO,
                 without_airspeed: false,
                 heading: false,
