@@ -1,5 +1,10 @@
 //! Atomic outputs: a temporary file next to the target, renamed into place when complete.
 //!
+//! Only a regular file (or a path that does not exist yet) is replaced so. A target that is a
+//! symbolic link, a device or a named pipe (`/dev/null`, `/dev/stdout`, a FIFO another program
+//! reads) is written in place, through the link: a rename would put a regular file where the link
+//! or the device was (run as root with `--out /dev/null`, it replaced the system's `/dev/null`).
+//!
 //! The temporary file of `dir/name.ext` is `dir/.name.ext.tmp<PID>.ext` (the extension repeated
 //! so that writers choosing the format by extension, as the PNG encoder does, see the right one).
 //! A process killed while writing leaves it behind; the next write of the same output, and
@@ -91,13 +96,28 @@ pub fn clean_leftover_temps(dir: &Path) {
     remove_temps(dir, None);
 }
 
+/// Whether `path` is written in place rather than replaced: it exists and is a symbolic link or
+/// anything but a regular file or a directory (a device, a named pipe, a socket). A directory is
+/// left to the rename, which refuses it with an error.
+fn written_in_place(path: &Path) -> bool {
+    fs::symlink_metadata(path).is_ok_and(|m| {
+        let t = m.file_type();
+        t.is_symlink() || !(t.is_file() || t.is_dir())
+    })
+}
+
 /// Replaces `path` by what `fill` writes to the temporary path it is given (any writer: a
 /// buffered file, an image encoder), then renames it into place. On any error the temporary file
-/// is removed and `path` is untouched. Leftover temporary files of `path` are removed first.
+/// is removed and `path` is untouched. Leftover temporary files of `path` are removed first. A
+/// symbolic link or a special file (`/dev/null`, a FIFO) is given to `fill` itself: written in
+/// place, not atomically (the module's docs).
 pub fn replace_atomically<T>(
     path: &Path,
     fill: impl FnOnce(&Path) -> Result<T, CliError>,
 ) -> Result<T, CliError> {
+    if written_in_place(path) {
+        return fill(path);
+    }
     let target = path.file_name().map(|n| n.to_string_lossy().into_owned());
     if let Some(t) = &target {
         remove_temps(path.parent().unwrap_or(Path::new(".")), Some(t));
@@ -159,6 +179,44 @@ mod tests {
         assert!(r.unwrap_err().message.contains("disk full"));
         assert_eq!(fs::read_to_string(&path).unwrap(), "old");
         assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_symbolic_link_is_written_through_and_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let file = dir.path().join("a.csv");
+        let link = dir.path().join("link.csv");
+        fs::write(&file, "old").unwrap();
+        std::os::unix::fs::symlink(&file, &link).unwrap();
+        write_atomically(&link, |w| w.write_all(b"new")).unwrap();
+        assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+        assert_eq!(fs::read_to_string(&file).unwrap(), "new");
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 2, "no temporary file left");
+    }
+
+    /// A named pipe stands for a device such as `/dev/null` (which a failing test must not
+    /// replace): the reader gets the bytes and the pipe is still a pipe.
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn a_named_pipe_is_written_in_place_and_stays_a_pipe() {
+        use std::os::unix::fs::FileTypeExt;
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("out.csv");
+        let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+        if !made.is_ok_and(|s| s.success()) {
+            eprintln!("mkfifo unavailable: test skipped");
+            return;
+        }
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || fs::read_to_string(fifo).unwrap())
+        };
+        write_atomically(&fifo, |w| w.write_all(b"t_s,qw\n0,1\n")).unwrap();
+        // (Checked before the join: a pipe replaced by a file leaves the reader waiting.)
+        assert!(fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo(), "replaced by a file");
+        assert_eq!(fs::read_dir(dir.path()).unwrap().count(), 1, "no temporary file left");
+        assert_eq!(reader.join().unwrap(), "t_s,qw\n0,1\n");
     }
 
     #[test]
