@@ -29,7 +29,7 @@ fn main() -> ExitCode {
     let mut print = |name: &str, real: &str, r: FuzzReport| {
         failed |= r.bad_attitudes > 0 || r.missed_rejections > 0;
         println!(
-            "{name:<16} {real}: {} steps, {} rejected, {} bad attitudes, {} missed rejections",
+            "{name:<17} {real}: {} steps, {} rejected, {} bad attitudes, {} missed rejections",
             r.steps, r.rejected, r.bad_attitudes, r.missed_rejections
         );
     };

@@ -6,8 +6,9 @@ use pislerp_estimator::{
 };
 use pislerp_quat::Real;
 
-/// `gyro-only`, `pi-slerp`, `pi-slerp-paper` (`PiSlerpParams::paper(0.02, 1e-4)`), `mahony` and
-/// `madgwick`, for samples `nominal_dt_s` apart, each started from `init`.
+/// `gyro-only`, `pi-slerp`, `pi-slerp-consumer` (`PiSlerpParams::consumer()`), `pi-slerp-paper`
+/// (`PiSlerpParams::paper(0.02, 1e-4)`), `mahony` and `madgwick`, for samples `nominal_dt_s`
+/// apart, each started from `init`.
 ///
 /// # Panics
 /// If `init` is a start attitude the estimators refuse (not a finite unit quaternion).
@@ -19,6 +20,10 @@ pub fn our_estimators<R: Real>(
     vec![
         ("gyro-only", Box::new(GyroOnly::new(Default::default(), init).expect(refused))),
         ("pi-slerp", Box::new(PiSlerp::new(PiSlerpParams::default(), nominal_dt_s, init).expect(refused))),
+        (
+            "pi-slerp-consumer",
+            Box::new(PiSlerp::new(PiSlerpParams::consumer(), nominal_dt_s, init).expect(refused)),
+        ),
         (
             "pi-slerp-paper",
             Box::new(PiSlerp::new(PiSlerpParams::paper(0.02, 1e-4), nominal_dt_s, init).expect(refused)),

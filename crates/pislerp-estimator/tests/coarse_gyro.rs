@@ -6,7 +6,7 @@ mod common;
 use common::{MAG_REF, coordinated_turn, readings, rms, run, stationary, turn_start};
 use glam::{DQuat, DVec3};
 use pislerp_estimator::{
-    AttitudeEstimator, CoarseGyro, Initialisation, PiSlerp, PiSlerpParams, RestDetection, Sample,
+    AttitudeEstimator, CoarseGyro, Gains, Initialisation, PiSlerp, PiSlerpParams, RestDetection, Sample,
 };
 use pislerp_quat::angle_between;
 
@@ -80,13 +80,18 @@ fn a_table1_bias_keeps_the_fixed_wing_gains_bit_for_bit() {
     }
 }
 
-/// The consumer set is the fixed-wing set with the switch's gains from the start.
+/// The consumer set is the fixed-wing set with the switch's gains from the start, but for its
+/// heading time constant and its start speed-up.
 #[test]
 fn the_consumer_set_is_the_coarse_gains() {
     let c = CoarseGyro::default();
     let p = PiSlerpParams::consumer();
     assert_eq!(p.coarse_gyro, None);
-    assert_eq!(p.heading_tau_s, Some(c.heading_tau_s));
+    assert_eq!(p.gains, Gains::TimeConstants { tau_s: c.tau_s, bias_tau_s: c.bias_tau_s });
+    assert_eq!((p.heading_tau_s, c.heading_tau_s), (Some(20.0), 10.0));
+    assert_eq!((p.start_speed_up, p.start_speed_up_s), (Some(3.0), 60.0));
+    assert_eq!(PiSlerpParams::fixed_wing().start_speed_up, None);
+    assert_eq!(p.error_gain_ref_deg, Some(c.error_gain_ref_deg));
     assert_eq!(p.rate_gain_ref_deg_s, Some(c.rate_gain_ref_deg_s));
     assert_eq!(p.rest.map(|r| (r.tau_s, r.bias_tau_s)), Some((c.rest_tau_s, c.rest_bias_tau_s)));
     assert_eq!(p.mag_bias_turn_deg, Some(c.mag_bias_turn_deg));

@@ -1115,7 +1115,7 @@ fn integral_faster_than_its_loop_is_refused() {
 }
 
 /// A search of parameter space for runaways: every accepted combination of the correction time
-/// constant, the integral's, the error-dependent and the rate-dependent speed-ups, on a 10-minute
+/// constant, the integral's, the error-dependent, the rate-dependent and the start speed-ups, on a 10-minute
 /// 30 deg turn with a gyro of 0.1 deg/s bias per axis and 0.5 % scale, keeps the error bounded
 /// (below 45 deg: the slowest accepted loop, tau 150 s without speed-ups, holds the turn's
 /// effective 0.2 deg/s error near `b tau` = 30 deg; a runaway goes to 180), and every refused one is refused
@@ -1137,31 +1137,34 @@ fn no_accepted_parameter_set_runs_away() {
         for ratio in [0.5, 1.0, 2.0, 10.0] {
             for error_gain_ref_deg in [None, Some(0.5), Some(2.0)] {
                 for rate_gain_ref_deg_s in [None, Some(5.0), Some(20.0)] {
-                    let p = PiSlerpParams {
-                        gains: Gains::TimeConstants { tau_s, bias_tau_s: tau_s * ratio },
-                        error_gain_ref_deg,
-                        rate_gain_ref_deg_s,
-                        ..PiSlerpParams::default()
-                    };
-                    let Ok(mut f) = PiSlerp::<f64>::new(p, 1.0 / 60.0, given(q0)) else {
-                        assert!(ratio < 1.0, "refused: tau {tau_s} ratio {ratio}");
-                        refused += 1;
-                        continue;
-                    };
-                    accepted += 1;
-                    let max = run(&mut f, &samples).into_iter().fold(0.0, f64::max).to_degrees();
-                    if max > worst.0 {
-                        worst = (
-                            max,
-                            format!(
-                                "tau {tau_s} ratio {ratio} err {error_gain_ref_deg:?} rate {rate_gain_ref_deg_s:?}"
-                            ),
-                        );
+                    for start_speed_up in [None, Some(10.0)] {
+                        let p = PiSlerpParams {
+                            gains: Gains::TimeConstants { tau_s, bias_tau_s: tau_s * ratio },
+                            error_gain_ref_deg,
+                            rate_gain_ref_deg_s,
+                            start_speed_up,
+                            ..PiSlerpParams::default()
+                        };
+                        let Ok(mut f) = PiSlerp::<f64>::new(p, 1.0 / 60.0, given(q0)) else {
+                            assert!(ratio < 1.0, "refused: tau {tau_s} ratio {ratio}");
+                            refused += 1;
+                            continue;
+                        };
+                        accepted += 1;
+                        let max = run(&mut f, &samples).into_iter().fold(0.0, f64::max).to_degrees();
+                        if max > worst.0 {
+                            worst = (
+                                max,
+                                format!(
+                                    "tau {tau_s} ratio {ratio} err {error_gain_ref_deg:?} rate {rate_gain_ref_deg_s:?} start {start_speed_up:?}"
+                                ),
+                            );
+                        }
                     }
                 }
             }
         }
     }
-    assert_eq!((accepted, refused), (108, 36));
+    assert_eq!((accepted, refused), (216, 72));
     assert!(worst.0 < 45.0, "largest error {:.1} deg with {}", worst.0, worst.1);
 }

@@ -31,6 +31,12 @@
 //!   4.6), `configs/sweeps/pi-slerp-adaptive-gain.md`. The low-passed error is updated only at the
 //!   steps the rule admits.
 //!
+//! - **Start.** With `start_speed_up` set, the loop also runs `1 + (f - 1) (1 - t / T)` times
+//!   faster, `f` the factor, `t` the time since the first correction and `T` its
+//!   `start_speed_up_s` (none once `t >= T`), multiplying the other speed-up: at the start the
+//!   gyro's bias is unknown, and the integral learns it before it has tilted the attitude by
+//!   degrees. Both time constants shrink alike, so the damping is kept.
+//!
 //! The fraction is limited to 1 (the accelerometer/magnetometer attitude itself). Both switches
 //! off, the gains are exactly the nominal ones (factors of exactly 1).
 
@@ -58,8 +64,17 @@ pub(super) fn adapted_gains<R: Real>(
         }
         _ => R::ZERO,
     };
+    // The start speed-up falls linearly to none over its time (`start_speed_up_s`).
+    let speed_up = match coeffs.start_speed_up {
+        Some((extra, duration_s)) => {
+            let left = (R::ONE - state.start_elapsed_s / duration_s).max(R::ZERO);
+            state.start_elapsed_s = (state.start_elapsed_s + coeffs.dt_s).min(duration_s);
+            (R::ONE + persistent) * (R::ONE + extra * left)
+        }
+        None => R::ONE + persistent,
+    };
     // Clamped at `tau / dt`: the sampled loop's stability (`Gains::TimeConstants`).
-    let speed_up = (R::ONE + persistent).min(coeffs.max_speed_up);
+    let speed_up = speed_up.min(coeffs.max_speed_up);
     let kp = coeffs.kp * (speed_up + rate2.sqrt() * coeffs.inv_rate_gain_ref_s);
     (kp.min(R::ONE), coeffs.k_bias * speed_up * speed_up)
 }

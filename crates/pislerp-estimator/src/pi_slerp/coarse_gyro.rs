@@ -19,8 +19,9 @@ use crate::error::{ConfigError, positive};
 /// flight family's consumer flights, `configs/sweeps/family.md`). The bias gives such a gyro
 /// away: the integral (eq. 28) learns it within a minute of flight (the error-dependent speed-up
 /// hurries it), or within seconds at rest. Once the norm of the bias estimate exceeds
-/// `min_bias_deg_s` the correction uses these gains, those of [`PiSlerpParams::consumer`];
-/// below half of it, the filter's own again.
+/// `min_bias_deg_s` the correction uses these gains, those of [`PiSlerpParams::consumer`] but
+/// for its heading time constant and its start speed-up; below half of it, the filter's own
+/// again.
 ///
 /// The switch judges the bias only at corrections whose accelerometer was corrected for the
 /// vehicle's motion (an airspeed) or at rest: without an airspeed a turn tilts the
@@ -45,7 +46,10 @@ pub struct CoarseGyro {
     /// Bias-estimation time constant, s (default 60; at least `tau_s`), as in
     /// [`Gains::TimeConstants`].
     pub bias_tau_s: f64,
-    /// Heading correction time constant, s (default 10), as [`PiSlerpParams::heading_tau_s`].
+    /// Heading correction time constant, s (default 10), as [`PiSlerpParams::heading_tau_s`]
+    /// (the consumer set's 20 s here: the flight family's consumer flights 2.987 / 10.089 deg,
+    /// tuning median / worst, against 2.684 / 5.340, `configs/sweeps/family.md`: the switched
+    /// filter starts with the error the slow gains let grow, and the heading must catch up).
     pub heading_tau_s: f64,
     /// Rotation rate at which the correction runs twice as fast, deg/s (default 20), as
     /// [`PiSlerpParams::rate_gain_ref_deg_s`].

@@ -360,6 +360,10 @@ impl<R: Real> PiSlerp<R> {
         let coeffs = &self.coefficients;
         let e_ned = log(correction);
         let (kp, k_bias) = if at_rest {
+            // The start speed-up's time runs at rest too (`adapted_gains` counts it in motion).
+            if let Some((_, duration_s)) = coeffs.start_speed_up {
+                self.state.start_elapsed_s = (self.state.start_elapsed_s + coeffs.dt_s).min(duration_s);
+            }
             (coeffs.kp_rest, R::ZERO)
         } else {
             adapted_gains(&mut self.state, e_ned, gyr, motion_corrected, coeffs)

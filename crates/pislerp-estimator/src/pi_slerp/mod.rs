@@ -169,6 +169,7 @@ impl<R: Real> PiSlerp<R> {
             mag_sum_nt: R::Vec3::ZERO,
             mag_readings_since_correction: 0,
             coarse_gyro: false,
+            start_elapsed_s: R::ZERO,
         }
     }
 

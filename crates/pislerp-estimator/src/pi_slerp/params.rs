@@ -381,6 +381,24 @@ pub struct PiSlerpParams {
     /// remove the accelerometer's attitude is persistently tilted, and speeding up would follow it.
     /// Infinity: at any rate.
     pub error_gain_max_rate_deg_s: f64,
+    /// Speed-up of the correction at the filter's start, times (default: none; the consumer set:
+    /// 3; hand-held and paper sets: none). The loop runs this many times faster at the first
+    /// correction, and the factor falls linearly to 1 over `start_speed_up_s`: both time
+    /// constants shrink alike (`kp` times the factor, the integral's gain times its square, as
+    /// the error speed-up does, `adaptive_gain.rs`), so the loop's damping is kept, and the
+    /// product with the other speed-ups is clamped at the sampled loop's stability limit. At the
+    /// start the gyro's bias is unknown; a consumer gyro's tenths of a degree per second tilt
+    /// the attitude by degrees before the 60 s integral has learnt them, and at a high dip a
+    /// degree of tilt turns the magnetometer's heading by `tan(dip)` degrees. On the flight
+    /// family's consumer flights (`configs/sweeps/family.md`), 3 over 60 s (with a 20 s
+    /// `heading_tau_s`) takes the consumer set's median from 2.311 to 2.301 deg (tuning half) and
+    /// 2.933 to 2.736 (check half), with no flight worse; with Table 1 sensors it is not used
+    /// (the fixed-wing set with 3: the worst check flight 0.897 -> 2.142, a bias learnt from
+    /// turbulence). Must be >= 1.
+    pub start_speed_up: Option<f64>,
+    /// Time over which `start_speed_up` falls to 1, s (default 60; counted at corrections, rest
+    /// included).
+    pub start_speed_up_s: f64,
     /// Magnetometer-bias estimation time constant, s (default 60, from the sweep in
     /// `configs/sweeps/pi-slerp-adaptive-gain.md`; paper: none). The filter keeps a body-frame
     /// magnetometer offset estimate, subtracted from every reading, and moves it towards the
@@ -495,6 +513,8 @@ impl Default for PiSlerpParams {
             error_gain_ref_deg: Some(2.0),
             error_gain_tau_s: 30.0,
             error_gain_max_rate_deg_s: 5.0,
+            start_speed_up: None,
+            start_speed_up_s: 60.0,
             mag_bias_tau_s: Some(60.0),
             mag_bias_turn_deg: None,
             mag_bias_from_start: false,
@@ -550,9 +570,12 @@ impl PiSlerpParams {
     }
 
     /// The consumer-sensor set: the fixed-wing set with a correction time constant of 30 s, an
-    /// integral of 60 s, a heading time constant of 10 s, the rate gain at 20 deg/s and the
-    /// error gain at 2 deg ([`heading_tau_s`](Self::heading_tau_s)), the quick rest (0.5 s,
-    /// 2 s) and the accelerometer bias at 200 s: the gains of [`CoarseGyro::default`] from the first sample, without the switch;
+    /// integral of 60 s, the rate gain at 20 deg/s and the error gain at 2 deg, the quick rest
+    /// (0.5 s, 2 s) and the accelerometer bias at 200 s (the gains of [`CoarseGyro::default`]
+    /// from the first sample, without the switch), a heading time constant of 20 s
+    /// ([`heading_tau_s`](Self::heading_tau_s); the switch's is 10) and the loop 3 times faster
+    /// at the start, falling to its own speed over 60 s
+    /// ([`start_speed_up`](Self::start_speed_up));
     /// for a consumer 9-axis part after a rough calibration (gyro bias of tenths of a degree per
     /// second, percent scale errors, a hard iron of thousands of nT). Chosen on the tuning half of
     /// the flight family's consumer flights (`configs/sweeps/family.md`): with these sensors the
@@ -560,7 +583,12 @@ impl PiSlerpParams {
     /// faster than its tilt is disturbed; with Table 1 sensors this set follows the
     /// magnetometer's and accelerometer's errors instead.
     pub fn consumer() -> Self {
-        CoarseGyro::default().applied_to(&Self::fixed_wing())
+        Self {
+            heading_tau_s: Some(20.0),
+            start_speed_up: Some(3.0),
+            start_speed_up_s: 60.0,
+            ..CoarseGyro::default().applied_to(&Self::fixed_wing())
+        }
     }
 
     /// The paper's filter, every improvement off: per-sample gains `kp`, `ki`, field-first
@@ -592,6 +620,32 @@ impl PiSlerpParams {
             coarse_gyro: None,
             ..Self::default()
         }
+    }
+
+    /// Checks the gain speed-ups' parameters (rate, persistent error, start); `Err` names the
+    /// first invalid one.
+    fn validate_speed_ups(&self) -> Result<(), ConfigError> {
+        if let Some(w) = self.rate_gain_ref_deg_s {
+            positive("rate_gain_ref_deg_s", w)?;
+        }
+        if let Some(e) = self.error_gain_ref_deg {
+            positive("error_gain_ref_deg", e)?;
+        }
+        positive("error_gain_tau_s", self.error_gain_tau_s)?;
+        if let Some(f) = self.start_speed_up {
+            in_range("start_speed_up", f, 1.0, f64::MAX, "a finite factor >= 1")?;
+        }
+        positive("start_speed_up_s", self.start_speed_up_s)?;
+        // Infinity is allowed: the speed-up at any rotation rate (also without the centripetal
+        // correction).
+        if !(self.error_gain_max_rate_deg_s >= 0.0) {
+            return Err(ConfigError {
+                name: "error_gain_max_rate_deg_s",
+                expected: "a value >= 0 (inf: any rate)",
+                got: self.error_gain_max_rate_deg_s,
+            });
+        }
+        Ok(())
     }
 
     /// Checks every parameter; `Err` names the first invalid one.
@@ -645,22 +699,7 @@ impl PiSlerpParams {
         if let Some(t) = self.heading_tau_s {
             positive("heading_tau_s", t)?;
         }
-        if let Some(w) = self.rate_gain_ref_deg_s {
-            positive("rate_gain_ref_deg_s", w)?;
-        }
-        if let Some(e) = self.error_gain_ref_deg {
-            positive("error_gain_ref_deg", e)?;
-        }
-        positive("error_gain_tau_s", self.error_gain_tau_s)?;
-        // Infinity is allowed: the speed-up at any rotation rate (also without the centripetal
-        // correction).
-        if !(self.error_gain_max_rate_deg_s >= 0.0) {
-            return Err(ConfigError {
-                name: "error_gain_max_rate_deg_s",
-                expected: "a value >= 0 (inf: any rate)",
-                got: self.error_gain_max_rate_deg_s,
-            });
-        }
+        self.validate_speed_ups()?;
         if let Some(c) = self.coarse_gyro {
             c.validate(self)?;
         }
@@ -809,6 +848,8 @@ pub(crate) struct Coefficients<R> {
     pub inv_rate_gain_ref_s: R,
     /// `(1 / error_gain_ref` in 1/rad, the error low-pass's step fraction); `None`: off.
     pub error_gain: Option<(R, R)>,
+    /// `(start_speed_up - 1, start_speed_up_s)`; `None`: off.
+    pub start_speed_up: Option<(R, R)>,
     /// `tau_s / heading_tau_s`: the heading part's fraction of the tilt's (1: the same; the
     /// integral's is its square).
     pub heading_ratio: R,
@@ -892,6 +933,7 @@ impl<R: Real> Coefficients<R> {
             error_gain: p.error_gain_ref_deg.map(|e| {
                 (R::from_f64(1.0 / e.to_radians()), R::from_f64(low_pass_fraction(dt_s, p.error_gain_tau_s)))
             }),
+            start_speed_up: p.start_speed_up.map(|f| (R::from_f64(f - 1.0), R::from_f64(p.start_speed_up_s))),
             heading_ratio: R::from_f64(match (p.gains, p.heading_tau_s) {
                 (Gains::TimeConstants { tau_s, .. }, Some(h)) => tau_s / h,
                 _ => 1.0,

@@ -95,6 +95,11 @@ pub struct PiSlerpState<R: Real> {
     ///
     /// [`PiSlerpParams::coarse_gyro`]: crate::PiSlerpParams::coarse_gyro
     pub(crate) coarse_gyro: bool,
+    /// Time since the first correction, s, counted up to `start_speed_up_s` (zero without
+    /// [`PiSlerpParams::start_speed_up`]).
+    ///
+    /// [`PiSlerpParams::start_speed_up`]: crate::PiSlerpParams::start_speed_up
+    pub(crate) start_elapsed_s: R,
 }
 
 impl<R: Real> PiSlerpState<R> {
@@ -141,6 +146,14 @@ impl<R: Real> PiSlerpState<R> {
     /// [`PiSlerpParams::coarse_gyro`]: crate::PiSlerpParams::coarse_gyro
     pub fn coarse_gyro(&self) -> bool {
         self.coarse_gyro
+    }
+
+    /// Time since the first correction, s, counted up to `start_speed_up_s`, after which the
+    /// start speed-up is over (zero without [`PiSlerpParams::start_speed_up`]).
+    ///
+    /// [`PiSlerpParams::start_speed_up`]: crate::PiSlerpParams::start_speed_up
+    pub fn start_elapsed_s(&self) -> R {
+        self.start_elapsed_s
     }
 
     /// The angle-of-attack estimate of the centripetal correction, rad (zero without
@@ -196,6 +209,7 @@ impl<R: Real> PiSlerpState<R> {
             && self.mag_bias_start_nt.is_none_or(|v| v.is_finite())
             && self.mag_calibration.is_none_or(|c| c.is_finite())
             && self.heading_trust_elapsed_s.is_finite()
+            && self.start_elapsed_s.is_finite()
             && self.heading_turned_rad.is_finite()
             && self.heading_trust_error_lp_ned_rad.is_finite()
     }
