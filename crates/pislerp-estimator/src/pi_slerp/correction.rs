@@ -22,7 +22,7 @@
 
 use pislerp_quat::{Real, Vector3, exp, log};
 
-use super::adaptive_gain::adapted_gains;
+use super::adaptive_gain::{adapted_gains, start_clock_after};
 use super::air_motion::{air_velocity, airspeed_rate, given_flow, update_alpha};
 use super::coarse_gyro::coarse_gyro_on;
 use super::mag_bias::{MagBiasStep, heading_turn_fraction, remove_mag_bias};
@@ -362,7 +362,8 @@ impl<R: Real> PiSlerp<R> {
         let (kp, k_bias) = if at_rest {
             // The start speed-up's time runs at rest too (`adapted_gains` counts it in motion).
             if let Some((_, duration_s)) = coeffs.start_speed_up {
-                self.state.start_elapsed_s = (self.state.start_elapsed_s + coeffs.dt_s).min(duration_s);
+                self.state.start_elapsed_s =
+                    start_clock_after(self.state.start_elapsed_s, coeffs.dt_s, duration_s);
             }
             (coeffs.kp_rest, R::ZERO)
         } else {

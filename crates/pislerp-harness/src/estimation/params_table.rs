@@ -308,4 +308,19 @@ mod tests {
         let e = pi_slerp_params(&paper, &toml::from_str("construction = \"up\"\n").unwrap()).unwrap_err();
         assert!(e.starts_with("`construction`: ") && e.contains("gravity-first"), "{e}");
     }
+
+    #[test]
+    fn the_start_speed_up_is_set_and_switched_off_by_its_keys() {
+        let on = toml::from_str("start_speed_up = 2\nstart_speed_up_s = 30\n").unwrap();
+        let p = pi_slerp_params(&PiSlerpParams::default(), &on).unwrap();
+        assert_eq!((p.start_speed_up, p.start_speed_up_s), (Some(2.0), 30.0));
+        let off = toml::from_str("start_speed_up = 0\n").unwrap();
+        assert_eq!(pi_slerp_params(&PiSlerpParams::consumer(), &off).unwrap().start_speed_up, None);
+        let e = pi_slerp_params(
+            &PiSlerpParams::default(),
+            &toml::from_str("start_speed_up = \"fast\"\n").unwrap(),
+        )
+        .unwrap_err();
+        assert!(e.contains("start_speed_up"), "{e}");
+    }
 }
