@@ -22,16 +22,21 @@ fn without_speed_up() -> PiSlerpParams {
     PiSlerpParams { start_speed_up: None, ..PiSlerpParams::consumer() }
 }
 
+/// Feeds both filters the same samples; their attitudes must be equal, bit for bit, after each.
+fn step_alike(a: &mut PiSlerp<f64>, b: &mut PiSlerp<f64>, samples: &[(Sample<f64>, DQuat)]) {
+    for (s, _) in samples {
+        a.update(s);
+        b.update(s);
+        assert_eq!(a.attitude(), b.attitude());
+    }
+}
+
 /// A factor of 1 is no speed-up: the attitude is bit for bit the one of the filter without it.
 #[test]
 fn a_factor_of_one_is_the_filter_without_it() {
     let mut a = filter(PiSlerpParams { start_speed_up: Some(1.0), ..PiSlerpParams::consumer() });
     let mut b = filter(without_speed_up());
-    for (s, _) in &consumer_turn(90.0) {
-        a.update(s);
-        b.update(s);
-        assert_eq!(a.attitude(), b.attitude());
-    }
+    step_alike(&mut a, &mut b, &consumer_turn(90.0));
 }
 
 /// The consumer set's speed-up (3 times, over 60 s) has learnt more of the bias after 20 s than
@@ -64,11 +69,7 @@ fn after_its_time_the_speed_up_is_over() {
     assert_eq!(a.state().start_elapsed_s(), 60.0);
     let mut b = filter(without_speed_up());
     assert!(b.set_state(a.state()));
-    for (s, _) in rest {
-        a.update(s);
-        b.update(s);
-        assert_eq!(a.attitude(), b.attitude());
-    }
+    step_alike(&mut a, &mut b, rest);
 }
 
 /// A state saved during the speed-up, restored into a new filter, goes on bit for bit.
@@ -84,11 +85,7 @@ fn a_state_saved_during_the_speed_up_is_restored() {
     assert!(elapsed_s > 19.0 && elapsed_s < 21.0, "{elapsed_s}");
     let mut b = filter(PiSlerpParams::consumer());
     assert!(b.set_state(a.state()));
-    for (s, _) in rest {
-        a.update(s);
-        b.update(s);
-        assert_eq!(a.attitude(), b.attitude());
-    }
+    step_alike(&mut a, &mut b, rest);
 }
 
 fn refused(params: PiSlerpParams) -> &'static str {
