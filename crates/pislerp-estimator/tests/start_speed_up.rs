@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{coordinated_turn, turn_start};
+use common::{coordinated_turn, run, turn_start};
 use glam::{DQuat, DVec3};
 use pislerp_estimator::{AttitudeEstimator, Initialisation, PiSlerp, PiSlerpParams, Sample};
 
@@ -46,9 +46,7 @@ fn the_speed_up_learns_a_consumer_bias_sooner() {
     let samples = consumer_turn(20.0);
     let bias_error_deg_s = |params: PiSlerpParams| {
         let mut f = filter(params);
-        for (s, _) in &samples {
-            f.update(s);
-        }
+        run(&mut f, &samples);
         (f.gyro_bias_rad_s() - DVec3::splat(0.3f64.to_radians())).length().to_degrees()
     };
     let (with, without) = (bias_error_deg_s(PiSlerpParams::consumer()), bias_error_deg_s(without_speed_up()));
@@ -63,9 +61,7 @@ fn after_its_time_the_speed_up_is_over() {
     let samples = consumer_turn(100.0);
     let (first, rest) = samples.split_at(70 * RATE_HZ as usize);
     let mut a = filter(PiSlerpParams::consumer());
-    for (s, _) in first {
-        a.update(s);
-    }
+    run(&mut a, first);
     assert_eq!(a.state().start_elapsed_s(), 60.0);
     let mut b = filter(without_speed_up());
     assert!(b.set_state(a.state()));
@@ -78,9 +74,7 @@ fn a_state_saved_during_the_speed_up_is_restored() {
     let samples = consumer_turn(40.0);
     let (first, rest) = samples.split_at(20 * RATE_HZ as usize);
     let mut a = filter(PiSlerpParams::consumer());
-    for (s, _) in first {
-        a.update(s);
-    }
+    run(&mut a, first);
     let elapsed_s = a.state().start_elapsed_s();
     assert!(elapsed_s > 19.0 && elapsed_s < 21.0, "{elapsed_s}");
     let mut b = filter(PiSlerpParams::consumer());

@@ -68,7 +68,6 @@ pub(super) fn adapted_gains<R: Real>(
     let speed_up = match coeffs.start_speed_up {
         Some((extra, duration_s)) => {
             let left = (R::ONE - state.start_elapsed_s / duration_s).max(R::ZERO);
-            state.start_elapsed_s = start_clock_after(state.start_elapsed_s, coeffs.dt_s, duration_s);
             (R::ONE + persistent) * (R::ONE + extra * left)
         }
         None => R::ONE + persistent,
@@ -77,11 +76,4 @@ pub(super) fn adapted_gains<R: Real>(
     let speed_up = speed_up.min(coeffs.max_speed_up);
     let kp = coeffs.kp * (speed_up + rate2.sqrt() * coeffs.inv_rate_gain_ref_s);
     (kp.min(R::ONE), coeffs.k_bias * speed_up * speed_up)
-}
-
-/// The start speed-up's clock (`PiSlerpState::start_elapsed_s`) after a correction covering
-/// `dt_s`: it stops at the speed-up's end, `duration_s`.
-#[inline]
-pub(super) fn start_clock_after<R: Real>(elapsed_s: R, dt_s: R, duration_s: R) -> R {
-    (elapsed_s + dt_s).min(duration_s)
 }

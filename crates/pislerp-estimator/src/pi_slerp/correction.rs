@@ -22,7 +22,7 @@
 
 use pislerp_quat::{Real, Vector3, exp, log};
 
-use super::adaptive_gain::{adapted_gains, start_clock_after};
+use super::adaptive_gain::adapted_gains;
 use super::air_motion::{air_velocity, airspeed_rate, given_flow, update_alpha};
 use super::coarse_gyro::coarse_gyro_on;
 use super::mag_bias::{MagBiasStep, heading_turn_fraction, remove_mag_bias};
@@ -360,11 +360,6 @@ impl<R: Real> PiSlerp<R> {
         let coeffs = &self.coefficients;
         let e_ned = log(correction);
         let (kp, k_bias) = if at_rest {
-            // The start speed-up's time runs at rest too (`adapted_gains` counts it in motion).
-            if let Some((_, duration_s)) = coeffs.start_speed_up {
-                self.state.start_elapsed_s =
-                    start_clock_after(self.state.start_elapsed_s, coeffs.dt_s, duration_s);
-            }
             (coeffs.kp_rest, R::ZERO)
         } else {
             adapted_gains(&mut self.state, e_ned, gyr, motion_corrected, coeffs)
@@ -381,6 +376,10 @@ impl<R: Real> PiSlerp<R> {
             (true, false) => R::ZERO,
             _ => coeffs.heading_ratio * trust,
         };
+        // The start speed-up's clock (at rest too), held at its end.
+        if let Some((_, duration_s)) = coeffs.start_speed_up {
+            self.state.start_elapsed_s = (self.state.start_elapsed_s + coeffs.dt_s).min(duration_s);
+        }
         let mut c = self.state.bias_correction_rad_s + r.rotate_to_body(scale_z(e_ned, h * h)) * k_bias;
         if at_rest {
             c = c + (-gyr - c) * coeffs.k_bias_rest;
