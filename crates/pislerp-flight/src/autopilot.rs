@@ -21,6 +21,18 @@
 //! side force and, via the yaw moment `C_n_delta_r < 0`, the sideslip), `k_p = 0.1 rad/(m/s^2)`,
 //! `k_i = 0.2 rad/(m/s)`, chosen by simulation (steady-state sideslip in a 30 deg turn about 0.5 deg,
 //! dutch roll well damped). Sideslip is thus damped by the rudder and comes out of the aerodynamics.
+//!
+//! Yaw damper: the rudder also takes the washed-out yaw rate, `delta_r += k_r (r - r_lp)` (`r_lp`
+//! the yaw rate low-passed over [`YAW_DAMPER_WASHOUT_S`], so a steady turn's rate is not fought),
+//! with `k_r = 0.3 (b / 2 V) (C_n_r / C_n_delta_r)`: the rudder adds 0.3 times the airframe's own
+//! yaw damping `C_n_r` at the design airspeed `V` (`k_r` = 0.19 s for the Aerosonde, 0.057 s for
+//! the fast airframe). Without it, severe turbulence set off a dutch roll that the coordinator
+//! could not hold: roll swinging +-25 deg at 1.5 Hz (Aerosonde) and +-35 deg at 2.5 Hz (fast,
+//! body rates up to 613 deg/s), a limit cycle that no real autopilot flies. Simulated with the
+//! 20 ms servo lag, the fast airframe stays free of it for `k_r` from 0.05 to 0.1 s and oscillates
+//! again from 0.15 s (its dutch roll is 3.3 times the Aerosonde's frequency, so the lag costs
+//! more phase); the Aerosonde at 0.1, 0.2 and 0.3 s (measurements: the workspace's
+//! `CHANGELOG.md`, 2026-12-17). `[aircraft] yaw_damper = false` flies without it.
 
 use crate::aerosonde::{AircraftParams, Controls};
 use crate::trim::Trim;
@@ -31,6 +43,11 @@ pub const SURFACE_LIMIT_RAD: f64 = std::f64::consts::FRAC_PI_6;
 /// rate (the bare roll loop of B&M would reverse a 30 deg bank at up to 170 deg/s with saturated
 /// ailerons).
 pub const BANK_SLEW_RAD_S: f64 = std::f64::consts::FRAC_PI_4;
+/// Washout time constant of the yaw damper (s): the yaw rate low-passed over this is a steady
+/// turn's, which the damper leaves alone.
+pub const YAW_DAMPER_WASHOUT_S: f64 = 1.0;
+/// The yaw damper's share of the airframe's own yaw damping (`C_n_r`) at the design airspeed.
+const YAW_DAMPER_SHARE: f64 = 0.3;
 /// Pitch command limits (rad): -15 .. +20 deg.
 pub const PITCH_LIMITS_RAD: (f64, f64) = (-0.261_799_387_799_149_4, 0.349_065_850_398_865_9);
 
@@ -52,6 +69,8 @@ pub struct Gains {
     pub beta_kp: f64,
     /// Turn-coordination integral gain (rad per m/s).
     pub beta_ki: f64,
+    /// Yaw damper: rudder per unit washed-out yaw rate (rad per rad/s, i.e. s); 0: none.
+    pub yaw_damper_s: f64,
     /// Pitch: `delta_e = delta_e_ff + kp (theta_c - theta) - kd q`.
     pub pitch_kp: f64,
     /// Pitch rate gain (s).
@@ -111,6 +130,9 @@ impl Gains {
         let wn_v = 1.0;
         let airspeed_ki = wn_v * wn_v / a_v2;
         let airspeed_kp = (2.0 * wn_v - a_v1) / a_v2;
+        // Yaw damper (module docs): the rudder's yaw moment per unit yaw rate is the share of the
+        // aerodynamic yaw damping `C_n_r b / 2V`.
+        let yaw_damper_s = YAW_DAMPER_SHARE * b / (2.0 * va) * p.c_n_r / p.c_n_delta_r;
         Self {
             roll_kp,
             roll_ki: 0.1 * roll_kp.abs(),
@@ -119,6 +141,7 @@ impl Gains {
             course_ki,
             beta_kp: 0.1,
             beta_ki: 0.2,
+            yaw_damper_s,
             pitch_kp,
             // The book's pitch kd is negative with kp (a_th3 < 0): delta_e = kp e - kd q with kd < 0.
             pitch_kd: pitch_kd_book,
@@ -151,6 +174,8 @@ pub struct Measured {
     pub beta_rad: f64,
     /// Lateral specific force `f_y` (m/s^2): the "ball" of a turn coordinator.
     pub lateral_specific_force_m_s2: f64,
+    /// Yaw rate (rad/s, body z).
+    pub r_rad_s: f64,
 }
 
 /// Commands to the autopilot for one step.
@@ -185,6 +210,8 @@ pub struct Autopilot {
     i_alt: f64,
     i_speed: f64,
     bank_cmd_rad: f64,
+    /// The yaw damper's low-passed yaw rate (rad/s): the steady part it leaves alone.
+    r_steady_rad_s: f64,
 }
 
 /// Wrap an angle to (-pi, pi].
@@ -206,6 +233,7 @@ impl Autopilot {
             i_alt: 0.0,
             i_speed: 0.0,
             bank_cmd_rad: 0.0,
+            r_steady_rad_s: 0.0,
         }
     }
 
@@ -259,7 +287,9 @@ impl Autopilot {
             self.i_roll = (self.i_roll + e_phi * dt_s).clamp(-0.2, 0.2);
         }
         let fy = m.lateral_specific_force_m_s2;
-        let dr_raw = k.beta_kp * fy + k.beta_ki * self.i_beta;
+        self.r_steady_rad_s += (m.r_rad_s - self.r_steady_rad_s) * (dt_s / YAW_DAMPER_WASHOUT_S).min(1.0);
+        let yaw_damping = k.yaw_damper_s * (m.r_rad_s - self.r_steady_rad_s);
+        let dr_raw = k.beta_kp * fy + k.beta_ki * self.i_beta + yaw_damping;
         if dr_raw.abs() < SURFACE_LIMIT_RAD {
             self.i_beta += fy * dt_s;
         }

@@ -97,7 +97,7 @@ pub struct Start {
 }
 
 /// `[aircraft]`: which airframe flies the plan.
-#[derive(Debug, Clone, PartialEq, Deserialize, Default)]
+#[derive(Debug, Clone, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AircraftConfig {
     /// `aerosonde` (default), `trainer` or `fast` (see [`crate::airframes`]).
@@ -106,6 +106,21 @@ pub struct AircraftConfig {
     /// Pitch attitude standing on the wheels (deg). Default 0 (tricycle undercarriage).
     #[serde(default)]
     pub ground_pitch_deg: f64,
+    /// Whether the autopilot's rudder also damps the yaw rate (a yaw damper,
+    /// [`crate::autopilot`]). Default true; false flies the coordinator alone, as flights made
+    /// before 2026-12-17 were (in severe turbulence their dutch roll could run into a limit cycle).
+    #[serde(default = "yes")]
+    pub yaw_damper: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+impl Default for AircraftConfig {
+    fn default() -> Self {
+        Self { model: AircraftModel::default(), ground_pitch_deg: 0.0, yaw_damper: true }
+    }
 }
 
 /// Steady wind and turbulence.

@@ -178,6 +178,9 @@ impl Simulation {
             })?;
         let mut gains = Gains::design(&p, &trim0, g0);
         plan.aircraft.model.scale_turn_coordinator(&mut gains);
+        if !plan.aircraft.yaw_damper {
+            gains.yaw_damper_s = 0.0;
+        }
         let max_bank_rad = plan.limits.max_bank_deg.to_radians();
         let ap = Autopilot::new(gains, max_bank_rad, trim0.elevator_rad);
         let heading = plan.start.heading_deg.to_radians();
@@ -519,6 +522,7 @@ impl Flight {
             airspeed_m_s: air.airspeed_m_s,
             beta_rad: air.beta_rad,
             lateral_specific_force_m_s2: kin0.force_body_n.y / self.p.mass_kg,
+            r_rad_s: omega.z,
         };
         let cmds = Commands {
             course_rad: course_cmd,

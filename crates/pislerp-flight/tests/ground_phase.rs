@@ -122,7 +122,10 @@ fn truth_stays_self_consistent_on_the_wheels() {
         let w = x.omega_increment_body_rad_s * dt;
         q = (q * glam::DQuat::from_scaled_axis(w)).normalize();
     }
-    let err = q.angle_between(s.last().unwrap().q_body_to_ned).to_degrees();
+    // The angle from the difference's vector part with atan2: `angle_between` (an `acos` of the
+    // dot product) cannot resolve less than about 2e-6 deg, one rounding step of a unit dot.
+    let d = q.conjugate() * s.last().unwrap().q_body_to_ned;
+    let err = (2.0 * DVec3::new(d.x, d.y, d.z).length().atan2(d.w.abs())).to_degrees();
     assert!(err < 1e-7, "integrated attitude off by {err} deg");
     // f = R^T (dv/dt - g) by central differences, on the wheels away from the touchdown bump.
     let (lift, touch) = hand_overs(&s);

@@ -101,8 +101,8 @@ fn consumer_set_finds_the_gyro_bias_and_the_hard_iron_in_flight() {
     let bias_s = settled_after(&bias_err, 0.1);
     let iron_s = settled_after(&iron_err, 2_000.0);
     eprintln!("bias within 0.1 deg/s after {bias_s:?} s; hard iron within 2000 nT after {iron_s:?} s");
-    // Measured: the hard iron within 2000 nT after 431 s (within 100 nT at the end), the bias
-    // within 0.1 deg/s after 811 s. With the consumer set as it is, neither settles in 20 minutes.
+    // Measured: the hard iron within 2000 nT after 430 s, the bias
+    // within 0.1 deg/s after 490 s. With the consumer set as it is, neither settles in 20 minutes.
     assert!(iron_s.is_some_and(|t| t < 600.0), "hard iron: {iron_s:?}");
     assert!(bias_s.is_some_and(|t| t < 1000.0), "bias: {bias_s:?}");
     let mut plain =

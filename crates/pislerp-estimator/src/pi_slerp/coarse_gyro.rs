@@ -47,9 +47,9 @@ pub struct CoarseGyro {
     /// [`Gains::TimeConstants`].
     pub bias_tau_s: f64,
     /// Heading correction time constant, s (default 10), as [`PiSlerpParams::heading_tau_s`]
-    /// (the consumer set's 20 s here: the flight family's consumer flights 2.987 / 10.089 deg,
-    /// tuning median / worst, against 2.684 / 5.340, `configs/sweeps/family.md`: the switched
-    /// filter starts with the error the slow gains let grow, and the heading must catch up).
+    /// (not the consumer set's 20 s: with it the flight family's consumer tuning worst flight
+    /// was almost twice as bad, `configs/sweeps/family.md`; the switched filter starts with the error
+    /// the slow gains let grow, and the heading must catch up).
     pub heading_tau_s: f64,
     /// Rotation rate at which the correction runs twice as fast, deg/s (default 20), as
     /// [`PiSlerpParams::rate_gain_ref_deg_s`].

@@ -390,11 +390,10 @@ pub struct PiSlerpParams {
     /// start the gyro's bias is unknown; a consumer gyro's tenths of a degree per second tilt
     /// the attitude by degrees before the 60 s integral has learnt them, and at a high dip a
     /// degree of tilt turns the magnetometer's heading by `tan(dip)` degrees. On the flight
-    /// family's consumer flights (`configs/sweeps/family.md`), 3 over 60 s (with a 20 s
-    /// `heading_tau_s`) takes the consumer set's median from 2.311 to 2.301 deg (tuning half) and
-    /// 2.933 to 2.736 (check half), with no consumer flight worse; with Table 1 sensors it is not
-    /// used (the fixed-wing set with 3: the worst check flight 0.897 -> 2.142, a bias learnt from
-    /// turbulence). Must be >= 1.
+    /// family's consumer flights, 3 over 60 s (with a 20 s `heading_tau_s`) improved the consumer
+    /// set's medians on both halves with no consumer flight worse; with Table 1 sensors it is not
+    /// used (in the fixed-wing set it more than doubled the worst Table 1 check flight: a bias
+    /// learnt from turbulence; figures: `configs/sweeps/family.md`). Must be >= 1.
     pub start_speed_up: Option<f64>,
     /// Time over which `start_speed_up` falls to 1, s (default 60; counted at corrections, rest
     /// included).
