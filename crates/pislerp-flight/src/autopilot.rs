@@ -31,8 +31,8 @@
 //! body rates up to 613 deg/s), a limit cycle that no real autopilot flies. Simulated with the
 //! 20 ms servo lag, the fast airframe stays free of it for `k_r` from 0.05 to 0.1 s and oscillates
 //! again from 0.15 s (its dutch roll is 3.3 times the Aerosonde's frequency, so the lag costs
-//! more phase); the Aerosonde at 0.1, 0.2 and 0.3 s (measurements: the workspace's
-//! `CHANGELOG.md`, 2026-12-17). `[aircraft] yaw_damper = false` flies without it.
+//! more phase); the Aerosonde at 0.1, 0.2 and 0.3 s (measurements: `configs/sweeps/family.md`,
+//! "the autopilot's yaw damper"). `[aircraft] yaw_damper = false` flies without it.
 
 use crate::aerosonde::{AircraftParams, Controls};
 use crate::trim::Trim;
