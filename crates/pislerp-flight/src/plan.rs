@@ -109,18 +109,18 @@ pub struct AircraftConfig {
     /// Whether the autopilot's rudder also damps the yaw rate (a yaw damper,
     /// [`crate::autopilot`]). Default true; false flies the coordinator alone, as flights made
     /// before 2026-12-17 were (in severe turbulence their dutch roll could run into a limit cycle).
-    #[serde(default = "yes")]
+    #[serde(default = "default_yaw_damper")]
     pub yaw_damper: bool,
-}
-
-fn yes() -> bool {
-    true
 }
 
 impl Default for AircraftConfig {
     fn default() -> Self {
-        Self { model: AircraftModel::default(), ground_pitch_deg: 0.0, yaw_damper: true }
+        Self { model: AircraftModel::default(), ground_pitch_deg: 0.0, yaw_damper: default_yaw_damper() }
     }
+}
+
+fn default_yaw_damper() -> bool {
+    true
 }
 
 /// Steady wind and turbulence.
@@ -1056,6 +1056,17 @@ mod tests {
         let p = plan_with("date = \"2013-07-02\"\n", seg).unwrap();
         assert!((p.decimal_year().unwrap() - y).abs() < 1e-12);
         assert_eq!(plan_with("date = 2013.25\n", seg).unwrap().decimal_year(), Some(2013.25));
+    }
+
+    #[test]
+    fn the_yaw_damper_is_on_by_default_and_its_key_takes_a_boolean() {
+        let seg = "[[segment]]\nkind = \"straight_and_level\"\nduration_s = 1.0\n";
+        assert!(plan(seg).unwrap().aircraft.yaw_damper);
+        assert!(AircraftConfig::default().yaw_damper);
+        let off = plan_with("", &format!("[aircraft]\nyaw_damper = false\n{seg}")).unwrap();
+        assert!(!off.aircraft.yaw_damper);
+        let e = plan_with("", &format!("[aircraft]\nyaw_damper = \"maybe\"\n{seg}")).unwrap_err();
+        assert!(e.to_string().contains("yaw_damper"), "{e}");
     }
 
     #[test]
